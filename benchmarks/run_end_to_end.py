@@ -8,27 +8,30 @@ Run:  git worktree add /tmp/before <commit>
 Each round starts, per revision, one ``axlebox run -q -o OUT`` process (``python -c``
 calling ``cli.main.main()`` as the console script does; BLAS and numba on one thread;
 numba's cache in one directory per revision and state of its kernel sources, warmed by a
-first, uncounted run) and times its wall clock from spawn to exit, result file written.  The same round then runs the new
-revision once more under :data:`PROFILE`, a child that times, by exclusive wall-clock
-timers (a nested phase's time is not counted in its parent):
+first, uncounted run) and times its wall clock from spawn to exit, result file written.  The
+same round then runs each revision once more under :data:`PROFILE`, a child that times, by
+exclusive wall-clock timers of the main thread (a nested phase's time is not counted in
+its parent):
 
 - ``interpreter``: process start up to the first line of the script and the end of the
   process after the command (``python -c pass`` is the floor);
-- ``imports``: the run path's modules, imported up front (the CLI imports them lazily);
-- ``imports_dask``: dask.array, which xarray imports when it makes its first Variable
-  (its duck-array check; with dask installed, as the sweeps need);
+- ``imports``: every module loaded, wherever the run loads it (the import system's
+  ``_load_unlocked`` is timed: lazy imports count here, not in the phase that asks);
+- ``imports_dask``: the modules of dask (xarray imports dask.array when it makes its
+  first Variable, its duck-array check, if dask can be imported);
 - ``numba_load``: numba's first call of each compiled function (cache index read, object
   code loaded, type dispatch): ``Dispatcher._compile_for_args``, also printed per function;
 - ``setup``: resolving and checking the scenario, ``assemble`` (contact table, track,
   margin check, stability check), the static equilibrium;
 - ``stepping``: the compiled time loop (``CoupledSystem.advance``);
 - ``writing``: turning buffers into pieces and writing them (compression, float32), the
-  final flag and rename;
+  final flag and rename: what the main thread spends or waits for (a write that overlaps
+  the stepping in another thread is not counted);
 - ``summary``: reading the file back for the closing lines and printing them;
 - ``other``: the rest (argument parsing, the progress bar is off with ``-q``).
 
 Prints the best and the median of the rounds for both revisions and the ratio after /
-before, then the breakdown (median and best per phase).  On the shared 2-core machine the
+before, then both breakdowns (median and best per phase, and the ratio of the medians).  On the shared 2-core machine the
 same code's wall time varies by +-30 % between rounds: read same-round ratios.
 """
 
@@ -36,6 +39,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -66,17 +70,29 @@ def leave():
     enter.mark = now
 
 enter.mark = START
-enter("imports")
-import axlebox.cli.main, axlebox.cli.run_cmd, axlebox.simulation, axlebox.simulation.run
-import axlebox.simulation.model, axlebox.simulation.equilibrium, axlebox.resultfile
-import axlebox.scenario
-import axlebox.analysis.spectra, axlebox.analysis.summary
-leave()
-enter("imports_dask")
-import dask.array  # what xarray's first Variable imports (its duck-array check)
-leave()
+import _frozen_importlib  # the import system's own module: time every module it loads
+load_unlocked = _frozen_importlib._load_unlocked
+
+def timed_load(spec):
+    phase = "imports_dask" if spec.name.partition(".")[0] == "dask" else "imports"
+    if stack and stack[-1] == phase:  # a module its importer's timer already counts
+        return load_unlocked(spec)
+    enter(phase)
+    try:
+        return load_unlocked(spec)
+    finally:
+        leave()
+
+_frozen_importlib._load_unlocked = timed_load
+enter("other")
+import axlebox.cli.main
+if "run" in getattr(axlebox.cli.main, "NO_DASK_COMMANDS", ()):  # as main() does first, before
+    axlebox.cli.main._hide_dask()  # the imports below bring xarray
+import axlebox.cli.run_cmd  # what the command imports up front
 
 def timed(owner, attr, name):
+    if not hasattr(owner, attr):  # not in this revision
+        return
     original = getattr(owner, attr)
     @functools.wraps(original)
     def wrapper(*args, **kwargs):
@@ -126,7 +142,6 @@ def report():  # an exit handler: runs also when the command ends the process it
     print("FIRST_CALLS " + json.dumps(first_calls), flush=True)
 
 atexit.register(report)
-enter("other")
 sys.argv = ["axlebox", "run", "-q", "-o", sys.argv[1]]
 sys.exit(axlebox.cli.main.main())  # as the console script calls it
 '''
@@ -179,20 +194,21 @@ def main(argv=None) -> int:
         _wall([sys.executable, "-c", RUN, out], env, work)
     (work / "e2e_breakdown.py").write_text(PROFILE)
     walls = {"before": [], "after": [], "python -c pass": []}
-    phases, first_calls = [], []
+    phases = {"before": [], "after": []}
+    first_calls = {"before": [], "after": []}
     for _ in range(args.rounds):
         for name, env in envs.items():
             walls[name].append(_wall([sys.executable, "-c", RUN, out], env, work)[0])
         walls["python -c pass"].append(_wall([sys.executable, "-c", "pass"], envs["after"],
                                              work)[0])
-        wall, stdout = _wall([sys.executable, str(work / "e2e_breakdown.py"), out], envs["after"],
-                             work)
-        row = json.loads([s for s in stdout.splitlines() if s.startswith("PHASES ")][-1][7:])
-        first_calls.append(json.loads(
-            [s for s in stdout.splitlines() if s.startswith("FIRST_CALLS ")][-1][12:]))
-        row["interpreter"] = wall - row.pop("script")
-        row["total"] = wall
-        phases.append(row)
+        for name, env in envs.items():
+            wall, stdout = _wall([sys.executable, str(work / "e2e_breakdown.py"), out], env, work)
+            row = json.loads([s for s in stdout.splitlines() if s.startswith("PHASES ")][-1][7:])
+            first_calls[name].append(json.loads(
+                [s for s in stdout.splitlines() if s.startswith("FIRST_CALLS ")][-1][12:]))
+            row["interpreter"] = wall - row.pop("script")
+            row["total"] = wall
+            phases[name].append(row)
     print(f"axlebox run of the default, end to end, {args.rounds} rounds "
           "(before, after alternately):")
     for name, rows in walls.items():
@@ -203,14 +219,19 @@ def main(argv=None) -> int:
           f"{min(walls['after']) / min(walls['before']):.3f})")
     keys = ["interpreter", "imports", "imports_dask", "numba_load", "setup", "stepping",
             "writing", "summary", "other", "total"]
-    print("after, breakdown [s] (median, best of the rounds):")
+    print("breakdown [s]: before median, best | after median, best | ratio of the medians")
     for key in keys:
-        values = [row.get(key, 0.0) for row in phases]
-        print(f"  {key:12s} {statistics.median(values):7.3f}  {min(values):7.3f}")
-    print("after, numba first call per compiled function [s] (median; the first one also "
-          "initializes numba's CPU target):")
-    for name in first_calls[0]:
-        print(f"  {name:45s} {statistics.median(r.get(name, 0.0) for r in first_calls):7.3f}")
+        b = [row.get(key, 0.0) for row in phases["before"]]
+        a = [row.get(key, 0.0) for row in phases["after"]]
+        ratio = statistics.median(a) / statistics.median(b) if statistics.median(b) else math.nan
+        print(f"  {key:12s} {statistics.median(b):7.3f} {min(b):7.3f} | "
+              f"{statistics.median(a):7.3f} {min(a):7.3f} | {ratio:6.3f}")
+    print("numba first call per compiled function [s] (median, before | after; the first one "
+          "also initializes numba's CPU target):")
+    for name in first_calls["after"][0]:
+        b = statistics.median(r.get(name, 0.0) for r in first_calls["before"])
+        a = statistics.median(r.get(name, 0.0) for r in first_calls["after"])
+        print(f"  {name:45s} {b:7.3f} | {a:7.3f}")
     print(json.dumps({"walls": walls, "phases": phases, "first_calls": first_calls}))
     return 0
 

@@ -254,10 +254,20 @@ class ResultWriter:
     (an exception, Ctrl-C) removes the temporary file: nothing that reads as complete is
     ever left behind.  Memory use is that of one piece.  Ctrl-C and SIGTERM wait while
     the file is written, finished or removed (:func:`interrupts_deferred`).
+
+    ``flush_behind``: compress and write each piece in another thread while the caller
+    goes on (the next chunk of time steps): a piece's samples go into HDF5's chunk cache
+    (float32 conversion, no compression) and a thread flushes the file (``sync``: HDF5
+    compresses the chunks with the GIL released); the next call on the writer first
+    waits for that flush.  Only whole HDF5 chunks are flushed behind: the samples past
+    the last whole chunk wait in memory for the next piece (a partly filled chunk
+    flushed early would be compressed twice), so every chunk is compressed once, as
+    written in line.  The HDF5 library is not thread-safe: while a piece is flushed, the
+    process must not use netCDF or HDF5 elsewhere (the run loop between pieces does not).
     """
 
     def __init__(self, path: str | Path, scenario, title: str = "", precision: str = "double",
-                 compression: int = 1):
+                 compression: int = 1, flush_behind: bool = False):
         self.path = check_writable(path)
         self.scenario_toml = scenario if isinstance(scenario, str) else scenario.resolved_toml()
         self.title = title
@@ -265,9 +275,15 @@ class ResultWriter:
         self.compression = compression
         netcdf_encoding(xr.Dataset(), precision, compression)  # refuse bad settings now
         self.temporary = self.path.with_name(f".{self.path.name}.tmp-{os.getpid()}")
-        self.samples = 0
+        self.samples = 0  # appended so far
         self._nc: netCDF4.Dataset | None = None
         self._streamed: list[str] = []
+        self.flush_behind = flush_behind
+        self._time_chunk = 1  # samples per HDF5 chunk along time (set by the first piece)
+        self._in_file = 0  # samples written to the file; the rest are held in _held
+        self._held: dict[str, np.ndarray] = {}
+        self._flushing: threading.Thread | None = None
+        self._flush_error: BaseException | None = None
 
     def __enter__(self) -> ResultWriter:
         return self
@@ -280,19 +296,77 @@ class ResultWriter:
 
     def close(self) -> None:
         if self._nc is not None:
+            self._join_flush()
             self._nc.close()
             self._nc = None
 
     def append(self, ds: xr.Dataset) -> None:
         """Add the samples of ``ds`` (same variables as the first piece) along time."""
         with interrupts_deferred():
+            self._wait_for_flush()
             if self._nc is None:
                 self._create(ds)
             else:
                 n = ds.sizes["time"]
-                for name in self._streamed:
-                    self._nc.variables[name][self.samples:self.samples + n] = ds[name].values
+                if self.flush_behind:
+                    self._write_whole_chunks({name: ds[name].values for name in self._streamed},
+                                             self.samples + n)
+                else:
+                    for name in self._streamed:
+                        self._nc.variables[name][self.samples:self.samples + n] = ds[name].values
+                    self._in_file = self.samples + n
                 self.samples += n
+            if self.flush_behind:
+                self._start_flush()
+
+    def _write_whole_chunks(self, pieces: dict[str, np.ndarray], end: int) -> None:
+        """Write the held samples and ``pieces`` (samples ``_in_file + held`` .. ``end``) up
+        to the last whole chunk boundary; hold the rest for the next piece."""
+        boundary = end // self._time_chunk * self._time_chunk
+        for name in self._streamed:
+            held = self._held.get(name)
+            values = pieces[name] if held is None else np.concatenate([held, pieces[name]])
+            cut = max(boundary - self._in_file, 0)
+            if cut:
+                self._nc.variables[name][self._in_file:self._in_file + cut] = values[:cut]
+            if cut < len(values):
+                self._held[name] = values[cut:].copy()
+            else:
+                self._held.pop(name, None)
+        self._in_file = max(boundary, self._in_file)
+
+    def _write_held(self) -> None:
+        """Write the samples held back (the end of the record: a last, partial chunk)."""
+        for name, values in self._held.items():
+            self._nc.variables[name][self._in_file:self._in_file + len(values)] = values
+        self._held.clear()
+        self._in_file = self.samples
+
+    def _start_flush(self) -> None:
+        """Flush the file (compress and write the cached chunks) in another thread."""
+        nc = self._nc
+
+        def flush() -> None:
+            try:
+                nc.sync()
+            except BaseException as exc:  # noqa: BLE001 -- raised in the writer's thread
+                self._flush_error = exc
+
+        self._flushing = threading.Thread(target=flush, name="axlebox-result-flush",
+                                          daemon=True)
+        self._flushing.start()
+
+    def _join_flush(self) -> None:
+        if self._flushing is not None:
+            self._flushing.join()
+            self._flushing = None
+
+    def _wait_for_flush(self) -> None:
+        """Wait for the flush behind, if one runs; raise its error in this thread."""
+        self._join_flush()
+        if self._flush_error is not None:
+            error, self._flush_error = self._flush_error, None
+            raise error
 
     def _create(self, ds: xr.Dataset) -> None:
         own = {key: _netcdf_attribute(v) for key, v in ds.attrs.items() if v is not None}
@@ -307,10 +381,11 @@ class ResultWriter:
         self._nc.set_auto_mask(False)
         create_file(self._nc, ds, encoding, attrs)
         self._streamed = [name for name, var in ds.variables.items() if "time" in var.dims]
+        self._time_chunk = chunk
         for name in self._streamed:  # a small chunk cache per variable: memory flat in run
             self._limit_chunk_cache(self._nc.variables[name])  # length (HDF5 keeps up to
             # 64 MB of chunks per variable by default, 1.5 GB for a full result)
-        self.samples = ds.sizes.get("time", 0)
+        self.samples = self._in_file = ds.sizes.get("time", 0)
 
     @staticmethod
     def _limit_chunk_cache(variable) -> None:
@@ -330,6 +405,8 @@ class ResultWriter:
         if self._nc is None:
             raise ValueError("ResultWriter.finish: nothing was appended")
         with interrupts_deferred():
+            self._wait_for_flush()
+            self._write_held()
             for key, value in (attrs or {}).items():
                 if value is not None:
                     self._nc.setncattr(key, _netcdf_attribute(value))

@@ -46,3 +46,49 @@ def test_other_commands_and_in_process_calls_return(tmp_path, capsys):
     assert main(["citations"]) == 0  # in-process (tests, scripts): returns, no exit
     proc = _axlebox("citations", cwd=tmp_path)
     assert proc.returncode == 0 and proc.stdout.endswith("exit handler ran\n")
+
+
+#: A process running ``axlebox`` that reports, at its exit, which modules were loaded.
+LOADED_PROGRAM = """
+import atexit, sys
+def loaded():
+    dask = sorted(m for m, module in sys.modules.items()
+                  if m.partition(".")[0] == "dask" and module is not None)
+    print("xarray loaded:", "xarray" in sys.modules, "| dask modules loaded:", len(dask),
+          flush=True)
+atexit.register(loaded)
+from axlebox.cli.main import main
+sys.argv = ["axlebox", *sys.argv[1:]]
+sys.exit(main())
+"""
+
+
+def test_a_run_process_never_loads_dask_and_other_commands_still_can(tmp_path):
+    """cli.main.NO_DASK_COMMANDS: ``axlebox run`` hides dask (xarray would import
+    dask.array at its first Variable, ~0.15 s); ``axlebox summary`` is not among them, and
+    there the same probe finds dask loaded by xarray (so the probe can see it)."""
+    run = subprocess.run([sys.executable, "-c", LOADED_PROGRAM, "run", "-q", "--duration",
+                          "0.002", "-o", "out.nc"], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=900)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.splitlines()[-1] == "xarray loaded: True | dask modules loaded: 0"
+    with read_result(tmp_path / "out.nc") as ds:
+        assert ds.sizes["time"] == 21
+    summary = subprocess.run([sys.executable, "-c", LOADED_PROGRAM, "summary", "out.nc"],
+                             cwd=tmp_path, capture_output=True, text=True, timeout=900)
+    assert summary.returncode == 0, summary.stderr
+    assert summary.stdout.splitlines()[-1].startswith("xarray loaded: True | dask modules")
+    assert not summary.stdout.splitlines()[-1].endswith("loaded: 0")
+
+
+def test_dask_stays_importable_where_xarray_came_first():
+    """Hiding dask once xarray is loaded would break xarray (it caches that dask is
+    there), so cli.main._hide_dask then leaves the process as it is (in-process calls,
+    tests, the sweeps' workers)."""
+    import xarray  # noqa: F401
+    from axlebox.cli.main import _hide_dask
+
+    before = sys.modules.get("dask", "absent")
+    _hide_dask()
+    assert sys.modules.get("dask", "absent") is before
+    import dask.array  # noqa: F401

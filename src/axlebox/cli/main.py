@@ -91,15 +91,35 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 #: (benchmarks/run_end_to_end.py).
 QUICK_EXIT_COMMANDS = ("run",)
 
+#: Commands whose process hides dask from the libraries it loads (on the process's own
+#: command line): nothing they run uses dask, but xarray imports dask and dask.array for its
+#: duck-array check when it makes its first Variable, whenever dask can be imported (it is
+#: installed for the sweeps' clusters): 0.15-0.2 s of a ~4.5 s ``axlebox run``
+#: (benchmarks/run_end_to_end.py).  xarray then works as without dask installed.
+NO_DASK_COMMANDS = ("run",)
+
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command of ``argv`` (default: this process's command line); returns the
     exit status.  On the process's own command line (``argv`` None) a command of
-    :data:`QUICK_EXIT_COMMANDS` ends the process itself (:func:`_quick_exit`)."""
+    :data:`QUICK_EXIT_COMMANDS` ends the process itself (:func:`_quick_exit`), and one of
+    :data:`NO_DASK_COMMANDS` runs with dask hidden (:func:`_hide_dask`)."""
+    if argv is None and _command_in(sys.argv[1:]) in NO_DASK_COMMANDS:
+        _hide_dask()
     status, command = _main(argv)
     if argv is None and command in QUICK_EXIT_COMMANDS:
         _quick_exit(status)
     return status
+
+
+def _hide_dask() -> None:
+    """Make ``import dask`` fail in this process, as if dask were not installed (a None in
+    ``sys.modules`` stops the import; ``importlib.util.find_spec`` then finds nothing, so
+    xarray's checks for dask arrays answer no without importing it).  Only before xarray
+    and dask are imported: xarray remembers at its import whether dask can be imported
+    (``module_available`` is cached), and a process that has dask keeps it."""
+    if "dask" not in sys.modules and "xarray" not in sys.modules:
+        sys.modules["dask"] = None
 
 
 def _quick_exit(status: int) -> None:
