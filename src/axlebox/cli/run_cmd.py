@@ -45,6 +45,10 @@ def register(subparsers) -> None:
                    help="simulate S seconds [s; or 200ms] instead of the scenario's run "
                         "length (the result file embeds the changed scenario)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--threads", choices=("1", "2", "auto"), default=None,
+                   help="threads that step the run: 2 splits each step over two cores "
+                        "(the same numbers as 1); auto (default, or $AXLEBOX_THREADS) "
+                        "times both and keeps the faster")
     p.add_argument("--traceback", action="store_true",
                    help="on a failure inside the simulation, show the Python traceback")
     p.set_defaults(func=run)
@@ -177,7 +181,8 @@ def run(args) -> int:
     try:
         simulation.simulate_to_file(scenario, output, progress=progress,
                                     title=scenario.description,
-                                    attrs={"scenario_name": scenario.name}, resolved=resolved)
+                                    attrs={"scenario_name": scenario.name}, resolved=resolved,
+                                    threads=args.threads)
     except KeyboardInterrupt:
         return _interrupted(progress, total, output)
     except simulation.NonFiniteResult as exc:

@@ -28,7 +28,10 @@ from numba import njit
 from axlebox.bearing.geometry import BearingConstants
 from axlebox.bearing.kernel import inner_and_flange_loads
 from axlebox.excitation.kernel import RailGeometry, WheelDefects, radius_deviation, rail_top
-from axlebox.solver.integrate import T_STATUS_T, T_TIME, is_recorded, predict_step
+from axlebox.solver import sync
+from axlebox.solver.integrate import (T_FIRST, T_STATUS_T, T_STEP, T_TIME, is_recorded,
+                                      predict_step)
+from axlebox.solver.zhai import zhai_predict_general
 from axlebox.track import kernel as tk
 from axlebox.vehicle import kernel as vk
 from axlebox.wheelrail import kernel as wk
@@ -39,6 +42,7 @@ N_WHEELS = 8
 STATUS_OK = 0
 STATUS_OUT_OF_TABLE = 1
 STATUS_NOT_FINITE = 2
+STATUS_PARTNER_LOST = 3  # the two-thread step: the other thread stopped answering
 
 
 class CoupledArrays(NamedTuple):
@@ -209,11 +213,13 @@ def _wheel_contacts(m, w, Xv, Vv, carrier, out_force):
 
 
 @njit(cache=True)
-def coupled_accelerations(m, w, X, V, carrier, A):
-    """A = M^-1 F(X, V) of the coupled system at the wheel positions in ``w.wheel_x``.
-
-    ``carrier`` = integral of Omega dt [rad]. Returns the 1-based index of a wheel that
-    left its contact table (0 if none)."""
+def vehicle_side_forces(m, w, X, V, carrier):
+    """Everything of :func:`coupled_accelerations` but the track's modal forces and the
+    scaling by the masses: the vehicle's suspension, gravity and gyroscopic forces and the
+    bearing forces (into ``w.vehicle_force``), the rail kinematics under the wheels, and
+    the wheel-rail contacts (forces on the wheelsets; their reactions on the rails into
+    ``w.wheel_loads``).  Reads the track state, writes no part of the track's A.  Returns
+    the 1-based index of a wheel beyond its contact table, or 0."""
     nv = m.n_vehicle
     Xv = X[:nv]
     Vv = V[:nv]
@@ -229,21 +235,33 @@ def coupled_accelerations(m, w, X, V, carrier, A):
                               w.q_outer, w.rel_disp, w.rel_vel, w.journal_force, force)
     # the car's wheels are in the track kernel's paired layout (both wheels of a wheelset
     # at one x): one basis row per wheelset; otherwise one per wheel (same numbers)
-    paired = tk.wheelsets_paired(m.wheel_rail, w.wheel_x)
-    if paired:
+    if tk.wheelsets_paired(m.wheel_rail, w.wheel_x):
         tk.wheelset_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
         tk.rail_at_wheelsets(tr, q, qd, w.basis_sin, w.basis_cos, w.rail_kin)
     else:
         tk.wheel_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
         tk.rail_at_wheels(tr, q, qd, m.wheel_rail, w.basis_sin, w.basis_cos, w.rail_kin)
-    beyond = _wheel_contacts(m, w, Xv, Vv, carrier, force)
-    if paired:
+    return _wheel_contacts(m, w, Xv, Vv, carrier, force)
+
+
+@njit(cache=True)
+def coupled_accelerations(m, w, X, V, carrier, A):
+    """A = M^-1 F(X, V) of the coupled system at the wheel positions in ``w.wheel_x``.
+
+    ``carrier`` = integral of Omega dt [rad]. Returns the 1-based index of a wheel that
+    left its contact table (0 if none)."""
+    nv = m.n_vehicle
+    q = X[nv:]
+    qd = V[nv:]
+    tr = m.track
+    beyond = vehicle_side_forces(m, w, X, V, carrier)
+    if tk.wheelsets_paired(m.wheel_rail, w.wheel_x):
         tk.wheelset_track_accelerations(tr, w.track_ws, q, qd, w.basis_sin,
                                         w.wheel_loads, A[nv:])
     else:
         tk.track_accelerations(tr, w.track_ws, q, qd, m.wheel_rail, w.basis_sin,
                                w.wheel_loads, A[nv:])
-    vk.accelerations(data, force, A[:nv])
+    vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
     return beyond
 
 
@@ -376,4 +394,158 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
                 record_sample(m, w, X, V, A, clock[T_TIME] - record_from, clock[T_CARRIER], out,
                               out_index[0])
                 out_index[0] += 1
+    return STATUS_OK
+
+
+# The two-thread step (:func:`advance_pair`).  Each thread owns a part of the state:
+# thread 0 the left rail's modes, thread 1 the vehicle, the right rail and the slabs.  A
+# step n -> n + 1 is, per thread:
+#   1  Zhai's predictor on its part (elementwise: a part needs only its own A_n), the
+#      clock; barrier (both rails' X_{n+1} are needed below); the window shift if due
+#      (thread 0, then a barrier);
+#   2  thread 0: the track's modal forces (pads, DSTs, absorbers: the track state only);
+#      thread 1: vehicle, bearing and contact forces (the rails under the wheels, and the
+#      wheel loads on the rails); barrier;
+#   3  its part of A_{n+1}: rail modes with the wheel loads and 1/m, vehicle M^-1 F;
+#      at output steps both check their part is finite and thread 0 records, between two
+#      more barriers (no part is predicted before it is recorded).
+# Every number is computed by the same functions in the same order as in :func:`advance`
+# (the parts are independent), so the results are the same to the last bit.
+# slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), window shift
+# (0 -> 1), part finite (one per thread), the barrier's patience (sync.meet; set by the caller)
+SH_BEYOND, SH_SHIFT, SH_FINITE, SH_PATIENCE = 0, 1, 2, 4
+SHARED_SIZE = 5
+
+
+@njit(cache=True)
+def _part_finite(m, A, me):
+    nv = m.n_vehicle
+    lo, hi = nv + m.track.off_rail[0], nv + m.track.off_rail[1]
+    if me == 0:
+        return _all_finite(A[lo:hi], hi - lo)
+    return _all_finite(A[:nv], nv) and _all_finite(A[hi:], A.shape[0] - hi)
+
+
+@njit(cache=True)
+def _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me):
+    nv = m.n_vehicle
+    lo, hi = nv + m.track.off_rail[0], nv + m.track.off_rail[1]
+    if me == 0:
+        zhai_predict_general(X[lo:hi], V[lo:hi], A[lo:hi], A_prev[lo:hi], dt, first, psi, phi)
+    else:
+        zhai_predict_general(X[:nv], V[:nv], A[:nv], A_prev[:nv], dt, first, psi, phi)
+        zhai_predict_general(X[hi:], V[hi:], A[hi:], A_prev[hi:], dt, first, psi, phi)
+
+
+@njit(cache=True)
+def _part_accelerations(m, w, A, me):
+    """Phase A's first half: thread ``me``'s part of A from the forces of phase B."""
+    nv = m.n_vehicle
+    qdd = A[nv:]
+    if me == 0:
+        tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 0)
+    else:
+        tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 1)
+        tk.slab_accelerations(m.track, qdd)
+        vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
+
+
+def pair_possible(m) -> bool:
+    """Whether :func:`advance_pair` can run model ``m``: the wheels in the track kernel's
+    paired layout and fasteners on a DST window (the model car on the default tracks)."""
+    tr = m.track
+    paired = bool(tk.wheelsets_paired(m.wheel_rail, m.wheel_x0))
+    return paired and tr.n_f > 0 and tr.transform == tk.TRANSFORM_DST
+
+
+@njit(cache=True, nogil=True)
+def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride,
+                 record_from, out, out_index, flags, shared):
+    """:func:`advance` on two threads: call it with ``me`` = 0 and 1 at the same time from
+    two threads, with the same arguments otherwise (``flags`` from
+    :func:`axlebox.solver.sync.new_flags`, ``shared`` an int64 array of SHARED_SIZE with
+    the barrier's patience in slot SH_PATIENCE);
+    see the comment above for who does what.  Thread 0's return value is the status
+    (STATUS_PARTNER_LOST if the other thread stopped meeting); the state is complete once
+    both have returned.  Requires :func:`pair_possible`."""
+    nv = m.n_vehicle
+    tr = m.track
+    q = X[nv:]
+    qd = V[nv:]
+    patience = shared[SH_PATIENCE]
+    first = clock[T_FIRST] > 0.0
+    step_count = clock[T_STEP]
+    carrier = clock[T_CARRIER]
+    origin = clock[T_WINDOW_ORIGIN]
+    time = clock[T_TIME]
+    if me == 0:
+        tk.begin_stepping(tr, w.track_ws, dt)  # loss-factor pads advance once per step
+        w.track_origin[0] = origin
+    count = 1  # the clock is read by both before either writes it
+    if not sync.meet(flags, me, count, patience):
+        return STATUS_PARTNER_LOST
+    for _ in range(n_steps):
+        # phase A (the accelerations of the previous step's phase B are in place after
+        # the first step; on entry A is complete)
+        _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me)
+        first = False
+        step_count += 1.0
+        step = int(step_count)
+        time = step * dt
+        carrier += m.spin_speed * dt
+        if me == 0:
+            clock[T_FIRST] = 0.0
+            clock[T_STEP] = step_count
+            clock[T_TIME] = time
+            clock[T_CARRIER] = carrier
+            wheel_positions(m, origin, time, w.wheel_x)
+            x_rear = w.wheel_x[0]
+            for i in range(N_WHEELS):
+                x_rear = min(x_rear, w.wheel_x[i])
+            shared[SH_SHIFT] = 1 if m.use_window and x_rear >= m.shift_beyond else 0
+        count += 1
+        if not sync.meet(flags, me, count, patience):
+            return STATUS_PARTNER_LOST
+        if shared[SH_SHIFT] == 1:
+            if me == 0:  # as in advance: the window moves after the predictor
+                origin += tk.window_step(tr, m.window, m.shift_beyond, w.wheel_x, X[nv:],
+                                         V[nv:], A_prev[nv:], w.track_ws)
+                clock[T_WINDOW_ORIGIN] = origin
+                w.track_origin[0] = origin
+            count += 1
+            if not sync.meet(flags, me, count, patience):
+                return STATUS_PARTNER_LOST
+        # phase B
+        if me == 0:
+            tk.track_forces(tr, w.track_ws, q, qd, A[nv:])
+        else:
+            shared[SH_BEYOND] = vehicle_side_forces(m, w, X, V, carrier)
+        count += 1
+        if not sync.meet(flags, me, count, patience):
+            return STATUS_PARTNER_LOST
+        beyond = shared[SH_BEYOND]
+        if beyond > 0:
+            if me == 0:
+                clock[T_STATUS_T] = time
+                clock[T_STATUS_WHEEL] = beyond
+            return STATUS_OUT_OF_TABLE
+        _part_accelerations(m, w, A, me)
+        if step % stride == 0:
+            # phase C
+            shared[SH_FINITE + me] = 1 if _part_finite(m, A, me) else 0
+            count += 1
+            if not sync.meet(flags, me, count, patience):
+                return STATUS_PARTNER_LOST
+            if shared[SH_FINITE] == 0 or shared[SH_FINITE + 1] == 0:
+                if me == 0:
+                    clock[T_STATUS_T] = time
+                return STATUS_NOT_FINITE
+            if me == 0 and is_recorded(step, time, stride, record_from, dt, out_index,
+                                       out.time.shape[0]):
+                record_sample(m, w, X, V, A, time - record_from, carrier, out,
+                              out_index[0])
+                out_index[0] += 1
+            count += 1
+            if not sync.meet(flags, me, count, patience):
+                return STATUS_PARTNER_LOST
     return STATUS_OK

@@ -26,6 +26,7 @@ from axlebox.scenario import OUTPUT_CHANNELS, ResolvedScenario, Scenario, resolv
 from axlebox.simulation import kernel as ck
 from axlebox.simulation.equilibrium import static_equilibrium
 from axlebox.simulation.model import CoupledModel, assemble
+from axlebox.simulation.threads import Stepper, advance_two_threads, resolve_threads
 import axlebox.solver.integrate as time_loop
 from axlebox.solver.integrate import SaveAt, Zhai, integrate
 from axlebox.solver.output import RunPlan, check_disk_space, check_memory, output_stride
@@ -88,14 +89,17 @@ def allocate_outputs(model: CoupledModel, n: int) -> ck.OutputBuffers:
 
 def simulate(scenario: Scenario | ResolvedScenario,
              progress: Callable[[float, float], None] | None = None,
-             base_dir: str | Path = ".", model: CoupledModel | None = None) -> xr.Dataset:
+             base_dir: str | Path = ".", model: CoupledModel | None = None,
+             threads: int | str | None = None) -> xr.Dataset:
     """Run the scenario from static equilibrium; return the result Dataset (in memory).
 
     ``scenario``: a Scenario (resolved here, once: :func:`axlebox.scenario.resolve`) or a
     resolution.  ``progress(simulated_s, total_s)`` is called between chunks of steps.
     Raises :class:`SimulationError` if a wheel leaves its contact table or the state
-    becomes non-finite, KeyboardInterrupt on Ctrl-C (between chunks).  For long runs use
-    :func:`simulate_to_file`, whose memory does not grow with the run length."""
+    becomes non-finite, KeyboardInterrupt on Ctrl-C (between chunks).  ``threads``: 1, 2
+    or "auto" (None: $AXLEBOX_THREADS, else "auto"; :mod:`axlebox.simulation.threads`),
+    the same numbers either way.  For long runs use :func:`simulate_to_file`, whose
+    memory does not grow with the run length."""
     resolved = resolve(scenario, base_dir)
     plan = resolved.run_plan()
     check_memory(resolved.record_bytes(), "the whole record, held in memory by simulate() "
@@ -103,7 +107,8 @@ def simulate(scenario: Scenario | ResolvedScenario,
     model = assemble(resolved) if model is None else model
     pieces: list[xr.Dataset] = []
     attrs = run_loop(model, plan, plan.n_samples, progress,
-                     lambda out, n: pieces.append(_chunk_dataset(model, out, n, plan.stride)))
+                     lambda out, n: pieces.append(_chunk_dataset(model, out, n, plan.stride)),
+                     threads)
     ds = pieces[0]
     ds.attrs.update(attrs)
     return ds
@@ -113,13 +118,15 @@ def simulate_to_file(scenario: Scenario | ResolvedScenario, path: str | Path,
                      progress: Callable[[float, float], None] | None = None,
                      base_dir: str | Path = ".", model: CoupledModel | None = None,
                      title: str = "", attrs: dict | None = None,
-                     resolved: ResolvedScenario | None = None) -> Path:
+                     resolved: ResolvedScenario | None = None,
+                     threads: int | str | None = None) -> Path:
     """Run the scenario and stream its outputs to the NetCDF result file ``path``.
 
     Outputs go to the file in pieces of :func:`flush_samples` samples as the run goes
     (memory flat in run length), by :func:`stream_to_file`.  The scenario is resolved
     once (:func:`axlebox.scenario.resolve`), unless it is a resolution or ``resolved``
-    gives the scenario's (e.g. from :meth:`Scenario.check_inputs`).  Returns ``path``."""
+    gives the scenario's (e.g. from :meth:`Scenario.check_inputs`).  ``threads`` as in
+    :func:`simulate`.  Returns ``path``."""
     resolved = resolve(scenario if resolved is None else resolved, base_dir)
     plan = resolved.run_plan()
     check_disk_space(path, resolved.record_bytes(resolved.output.precision))
@@ -128,7 +135,7 @@ def simulate_to_file(scenario: Scenario | ResolvedScenario, path: str | Path,
 
     def produce(write_piece: Callable[[xr.Dataset], None]) -> dict:
         return run_loop(model, plan, capacity, progress, lambda out, n: write_piece(
-            _chunk_dataset(model, out, n, plan.stride)))
+            _chunk_dataset(model, out, n, plan.stride)), threads)
 
     return stream_to_file(resolved, path, produce, title, attrs)
 
@@ -194,6 +201,8 @@ class CoupledSystem:
     model: CoupledModel
     workspace: ck.Workspace | None = None
     equilibrium_residual: float = math.nan
+    threads: int | str = 1  # 1, 2 or "auto" (axlebox.simulation.threads)
+    stepper: Stepper | None = None
 
     def allocate(self, saveat: SaveAt, n_samples: int) -> ck.OutputBuffers:
         return allocate_outputs(self.model, n_samples)
@@ -209,27 +218,42 @@ class CoupledSystem:
 
     def advance(self, state: RunState, scheme: Zhai, dt: float, n_steps: int, stride: int,
                 record_from: float, out: ck.OutputBuffers, out_index: np.ndarray) -> int:
-        return ck.advance(self.model.arrays, self.workspace, state.X, state.V, state.A,
-                          state.A_prev, state.clock, dt, scheme.psi, scheme.phi, n_steps,
-                          stride, record_from, out, out_index)
+        def args(n):
+            return (self.model.arrays, self.workspace, state.X, state.V, state.A,
+                    state.A_prev, state.clock, dt, scheme.psi, scheme.phi, n, stride,
+                    record_from, out, out_index)
+        if self.stepper is None:
+            threads = self.threads if ck.pair_possible(self.model.arrays) else 1
+            self.stepper = Stepper(threads, lambda n: ck.advance(*args(n)),
+                                   lambda n: advance_two_threads(args(n)))
+        return self.stepper.advance(n_steps)
 
     def failure(self, state: RunState, status: int) -> Exception:
+        if status == ck.STATUS_PARTNER_LOST:
+            return SimulationError("the two-thread step lost its partner thread (no answer "
+                                   "for several seconds); run with threads = 1")
         return SimulationError(_failure(self.model, status, state.clock))
 
     def attributes(self, state: RunState) -> dict:
         stride = output_stride(self.model.scenario.run.dt, self.model.scenario.output.rate)
-        return run_attributes(self.model, self.equilibrium_residual, stride)
+        attrs = run_attributes(self.model, self.equilibrium_residual, stride)
+        if self.stepper is not None:
+            attrs["stepping_threads"] = self.stepper.used
+        return attrs
 
 
 def run_loop(model: CoupledModel, plan: RunPlan, capacity: int,
              progress: Callable[[float, float], None] | None,
-             flush: Callable[[ck.OutputBuffers, int], None]) -> dict:
+             flush: Callable[[ck.OutputBuffers, int], None],
+             threads: int | str | None = None) -> dict:
     """The coupled run of ``plan`` by :func:`axlebox.solver.integrate.integrate` (Zhai's
     scheme, outputs at the scenario's rate after the settle time); buffers of
-    ``capacity`` samples go to ``flush(out, n)``.  Returns the run's global attributes."""
+    ``capacity`` samples go to ``flush(out, n)``; ``threads`` as in :func:`simulate`.
+    Returns the run's global attributes."""
     run = model.scenario.run
     saveat = SaveAt(output_channels(model), model.scenario.output.rate, run.settle_time)
-    _, attrs = integrate(CoupledSystem(model), Zhai(), run.dt, plan.total_steps, saveat,
+    system = CoupledSystem(model, threads=resolve_threads(threads))
+    _, attrs = integrate(system, Zhai(), run.dt, plan.total_steps, saveat,
                          flush, progress, capacity)
     return attrs
 

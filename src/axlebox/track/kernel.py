@@ -763,18 +763,40 @@ def _loads_and_scale(gen, inv_mass, start, n, basis_sin, wheel_loads, rail, colu
 
 
 @njit(cache=True)
+def track_forces(tr, ws, q, qd, gen):
+    """The generalized forces of the track without the wheel loads, into ``gen`` (the
+    first half of :func:`wheelset_track_accelerations`; needs no wheel quantity)."""
+    _track_forces(tr, ws, q, qd, gen)
+
+
+@njit(cache=True)
+def rail_accelerations(tr, qdd, basis_sin, wheel_loads, rail):
+    """Rail ``rail``'s block of q'' from its generalized forces in ``qdd``: the paired
+    wheelsets' loads added and the result scaled by 1/m, one pass per field."""
+    o, op, ov, ot, _ = rail_fields(tr, rail)
+    _loads_and_scale(qdd, tr.inv_mass, o, tr.n_w, basis_sin, wheel_loads, rail, F_Z)
+    _scale_by_inverse_mass(tr, qdd, op, ov)
+    _loads_and_scale(qdd, tr.inv_mass, ov, tr.n_v, basis_sin, wheel_loads, rail, F_Y)
+    _loads_and_scale(qdd, tr.inv_mass, ot, tr.n_t, basis_sin, wheel_loads, rail, M_X)
+
+
+@njit(cache=True)
+def slab_accelerations(tr, qdd):
+    """The slabs' block of q'' from their generalized forces in ``qdd`` (scaled by 1/m)."""
+    _scale_by_inverse_mass(tr, qdd, tr.off_slab, qdd.shape[0])
+
+
+@njit(cache=True)
 def wheelset_track_accelerations(tr, ws, q, qd, basis_sin, wheel_loads, qdd):
     """:func:`track_accelerations` for the paired layout (basis from
     :func:`wheelset_basis`): the wheel loads are added and the result scaled by 1/m in one
-    pass per field (the same additions in the same order, so the same numbers)."""
-    _track_forces(tr, ws, q, qd, qdd)
+    pass per field (the same additions in the same order, so the same numbers).  The
+    parts (:func:`track_forces`, :func:`rail_accelerations` per rail,
+    :func:`slab_accelerations`) are independent, so a two-thread step runs them apart."""
+    track_forces(tr, ws, q, qd, qdd)
     for r in range(2):
-        o, op, ov, ot, oe = rail_fields(tr, r)
-        _loads_and_scale(qdd, tr.inv_mass, o, tr.n_w, basis_sin, wheel_loads, r, F_Z)
-        _scale_by_inverse_mass(tr, qdd, op, ov)
-        _loads_and_scale(qdd, tr.inv_mass, ov, tr.n_v, basis_sin, wheel_loads, r, F_Y)
-        _loads_and_scale(qdd, tr.inv_mass, ot, tr.n_t, basis_sin, wheel_loads, r, M_X)
-    _scale_by_inverse_mass(tr, qdd, tr.off_slab, qdd.shape[0])
+        rail_accelerations(tr, qdd, basis_sin, wheel_loads, r)
+    slab_accelerations(tr, qdd)
 
 
 @njit(cache=True)

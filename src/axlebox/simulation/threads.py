@@ -1,0 +1,108 @@
+"""How many threads step a coupled run, and the two-thread step's driver.
+
+A coupled step splits into two halves of about equal work that need only a barrier
+between them (:func:`axlebox.simulation.kernel.advance_pair`): the track's modal forces
+on one core, the vehicle, bearings and contacts on the other.  On two free cores that
+nearly halves the time per step; the numbers are the same to the last bit as on one
+thread.  On a machine whose cores are busy with other work, spinning threads lose their
+core to the scheduler and the pair can be slower than one thread, so ``"auto"`` measures:
+it times chunks of steps both ways at the start and now and then, and keeps the faster.
+
+``threads``: 1, 2 or ``"auto"`` (the default; also the environment variable
+``AXLEBOX_THREADS``).  ``"auto"`` is one thread where only one core is usable or
+``NUMBA_NUM_THREADS=1`` (the sweeps' worker processes, one per core, set it).
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from axlebox.errors import InputError
+from axlebox.simulation import kernel as ck
+from axlebox.solver import sync
+
+THREADS_ENV = "AXLEBOX_THREADS"
+THREAD_CHOICES = ("1", "2", "auto")
+#: chunks between two re-measurements of the slower way under "auto"
+REPROBE_EVERY = 12
+
+
+def resolve_threads(threads: int | str | None = None) -> int | str:
+    """1, 2 or "auto" from an option (None: $AXLEBOX_THREADS, else "auto")."""
+    value = os.environ.get(THREADS_ENV, "auto") if threads is None else threads
+    text = str(value).strip().lower()
+    if text not in THREAD_CHOICES:
+        source = THREADS_ENV if threads is None else "threads"
+        raise InputError(f"{source} = {value!r}: allowed 1, 2 or auto")
+    if text == "auto":
+        usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+            os.cpu_count() or 1)
+        if usable < 2 or os.environ.get("NUMBA_NUM_THREADS", "").strip() == "1":
+            return 1
+        return "auto"
+    return int(text)
+
+
+def advance_two_threads(args: tuple, patience: int = sync.PATIENCE) -> int:
+    """Run :func:`ck.advance_pair` with ``args`` (everything after ``me``, before the
+    barrier arrays) on this thread (me = 0) and a partner thread (me = 1); returns the
+    status once both are done."""
+    flags = sync.new_flags()
+    shared = np.zeros(ck.SHARED_SIZE, dtype=np.int64)
+    shared[ck.SH_PATIENCE] = patience
+    partner = threading.Thread(target=ck.advance_pair, args=(1, *args, flags, shared),
+                               name="axlebox-step-partner", daemon=True)
+    partner.start()
+    try:
+        status = ck.advance_pair(0, *args, flags, shared)
+    except BaseException:
+        flags[0] = 1 << 62  # let the partner pass every barrier and finish
+        raise
+    finally:
+        partner.join()
+    return status
+
+
+class Stepper:
+    """Advances chunks on one thread or two as ``threads`` says; under "auto" it times
+    the chunks (seconds per step) and uses the faster way, re-measuring the other every
+    :data:`REPROBE_EVERY` chunks.  ``one(n)`` and ``two(n)`` advance n steps."""
+
+    def __init__(self, threads: int | str, one: Callable[[int], int],
+                 two: Callable[[int], int], clock: Callable[[], float] = time.perf_counter):
+        self.threads = threads
+        self.one, self.two = one, two
+        self.clock = clock
+        self.seconds_per_step = {1: [], 2: []}  # loaded chunks only (see advance)
+        self.chunks = 0
+
+    def _choice(self) -> int:
+        if self.threads != "auto":
+            return int(self.threads)
+        one, two = self.seconds_per_step[1], self.seconds_per_step[2]
+        # each way's first chunk loads its compiled loop: not a timing; then one each
+        if len(one) < 2 or len(two) < 2:
+            return 1 if len(one) <= len(two) else 2
+        faster = 1 if one[-1] < two[-1] else 2
+        if self.chunks % REPROBE_EVERY == 0:
+            return 3 - faster
+        return faster
+
+    def advance(self, n_steps: int) -> int:
+        way = self._choice()
+        start = self.clock()
+        status = (self.one if way == 1 else self.two)(n_steps)
+        self.seconds_per_step[way].append((self.clock() - start) / max(n_steps, 1))
+        self.chunks += 1
+        return status
+
+    @property
+    def used(self) -> str:
+        """Which ways ran: "1", "2" or "1 and 2"."""
+        ran = [str(k) for k in (1, 2) if self.seconds_per_step[k]]
+        return " and ".join(ran)
