@@ -29,7 +29,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import scipy.interpolate
 
 from axlebox.errors import InputError
 from axlebox.excitation.wheel import MAX_RELATIVE_DEVIATION, OutOfRoundWheel
@@ -137,6 +136,8 @@ def resample_periodic(angle, values, n: int) -> np.ndarray:
     """Values at 2 pi j / n (j = 0..n-1) by a periodic cubic spline through the samples."""
     if n < 8:
         raise InputError(f"resample size = {n}: must be >= 8")
+    import scipy.interpolate  # here, not at module level: off the run's path (~20 ms of imports)
+
     a = np.append(angle, angle[0] + 2 * math.pi)
     v = np.append(values, values[0])
     spline = scipy.interpolate.CubicSpline(a, v, bc_type="periodic")

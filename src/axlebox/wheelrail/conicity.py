@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 import xarray as xr
-from scipy import integrate, optimize
+from scipy import optimize
 
 from axlebox.errors import InputError
 
@@ -237,6 +237,7 @@ def _half_swing(rhs, y_start, direction, lam_guess, yhat):
     """Integrate from the turning point y_start (y' = 0) to the next one, where y' crosses 0
     in ``direction`` (+1: a minimum follows a maximum; -1: a maximum follows a minimum).
     Returns (distance travelled, y there)."""
+    from scipy import integrate  # here, not at module level: off the run's path (~10 ms)
 
     def turning(x, s):
         return s[1]

@@ -32,7 +32,6 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from scipy import interpolate
 
 from axlebox.errors import InputError
 
@@ -101,6 +100,8 @@ class Profile:
 
     def deviation(self) -> float:
         """RMS distance of the smoothed spline from the points [m] (at the points)."""
+        from scipy import interpolate  # here, not at module level: off the run's path (~20 ms of imports)
+
         tck, u = self.spline()
         ys, zs = interpolate.splev(u, tck)
         return float(np.sqrt(np.mean((ys - self.y) ** 2 + (zs - self.z) ** 2)))
@@ -359,6 +360,8 @@ def write_csv(profile: Profile, path: str | Path) -> None:
 
 
 def _smoothing_spline(y: np.ndarray, z: np.ndarray, smoothing: float):
+    from scipy import interpolate  # here, not at module level: off the run's path (~20 ms of imports)
+
     s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(y), np.diff(z)))])
     n = y.size
     k = 5 if n > 5 else 3
@@ -377,6 +380,8 @@ def _sample(ybytes: bytes, zbytes: bytes, smoothing: float, step: float) -> Prof
     hit = _SAMPLE_CACHE.get(key)
     if hit is not None:
         return hit
+    from scipy import interpolate  # here, not at module level: off the run's path (~20 ms of imports)
+
     y = np.frombuffer(ybytes)
     z = np.frombuffer(zbytes)
     tck, u = _smoothing_spline(y, z, smoothing)
