@@ -28,6 +28,7 @@ import json
 import os
 import signal
 import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import netCDF4
@@ -114,17 +115,23 @@ def netcdf_encoding(ds: xr.Dataset, precision: str = "double", compression: int 
     return encoding
 
 
-def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict) -> None:
+def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict,
+                prepare: Callable[[str, netCDF4.Variable], None] | None = None) -> None:
     """Define and write ``ds`` in the empty, open file ``nc`` as xarray's ``to_netcdf``
     (netCDF4 engine) would with ``encoding`` and ``time`` unlimited: the same dimensions,
     variables, attributes (``_FillValue`` NaN on floats, ``coordinates`` naming the
     non-dimension coordinates a variable shares dimensions with, strings as UTF-8
     character arrays along ``stringN``), storage types, filters and chunks, in the same
     order.  Done here with netCDF4 directly because ``to_netcdf`` imports dask.distributed
-    to look for a scheduler, 0.2-0.4 s of a run."""
+    to look for a scheduler, 0.2-0.4 s of a run.  Everything is defined before any data
+    are written: defining a variable or an attribute after data ends netCDF's define mode
+    again, which flushes the file (HDF5 then compresses the chunks written so far, here,
+    in the caller's thread).  ``prepare(name, variable)``, if given, is called on each
+    numeric variable once it is defined."""
     for dim, size in ds.sizes.items():
         nc.createDimension(dim, None if dim == "time" else size)
     auxiliary = [name for name in ds.coords if name not in ds.dims]
+    writes = []  # (variable, stored values), written once everything is defined
     for name, var in ds.variables.items():
         enc = encoding.get(name, {})
         var_attrs = dict(var.attrs)
@@ -133,7 +140,7 @@ def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict
         if shared:
             var_attrs["coordinates"] = " ".join(shared)
         if var.dtype.kind in "OUS":
-            _create_strings(nc, name, var, var_attrs)
+            writes.append(_define_strings(nc, name, var, var_attrs))
             continue
         dtype = np.dtype(enc.get("dtype", var.dtype))
         fill = {"fill_value": dtype.type(np.nan)} if dtype.kind == "f" else {}
@@ -142,13 +149,19 @@ def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict
                                     shuffle=enc.get("shuffle", False),
                                     chunksizes=enc.get("chunksizes"), **fill)
         created.setncatts(var_attrs)
-        created[...] = var.values.astype(dtype, copy=False)
+        if prepare is not None:
+            prepare(name, created)
+        writes.append((created, var.values.astype(dtype, copy=False)))
     nc.setncatts(attrs)
+    for created, values in writes:
+        created[...] = values
 
 
-def _create_strings(nc: netCDF4.Dataset, name: str, var: xr.Variable, attrs: dict) -> None:
+def _define_strings(nc: netCDF4.Dataset, name: str, var: xr.Variable,
+                    attrs: dict) -> tuple[netCDF4.Variable, np.ndarray]:
     """A string variable as xarray stores it: UTF-8 bytes in a character array along a
-    ``stringN`` dimension (N the longest), marked ``_Encoding = "utf-8"``."""
+    ``stringN`` dimension (N the longest), marked ``_Encoding = "utf-8"``.  Returns the
+    variable and the characters to write."""
     encoded = np.array([str(v).encode("utf-8") for v in var.values.ravel()], dtype=bytes)
     width = max(1, encoded.dtype.itemsize)
     string_dim = f"string{width}"
@@ -158,7 +171,7 @@ def _create_strings(nc: netCDF4.Dataset, name: str, var: xr.Variable, attrs: dic
     created.set_auto_chartostring(False)
     created.setncatts({**attrs, "_Encoding": "utf-8"})
     chars = netCDF4.stringtochar(encoded.astype(f"S{width}"))
-    created[...] = chars.reshape(*var.shape, width)
+    return created, chars.reshape(*var.shape, width)
 
 
 def _netcdf_attribute(value):
@@ -281,7 +294,7 @@ class ResultWriter:
         self.flush_behind = flush_behind
         self._time_chunk = 1  # samples per HDF5 chunk along time (set by the first piece)
         self._in_file = 0  # samples written to the file; the rest are held in _held
-        self._held: dict[str, np.ndarray] = {}
+        self._held: dict[str, list[np.ndarray]] = {}
         self._flushing: threading.Thread | None = None
         self._flush_error: BaseException | None = None
 
@@ -320,25 +333,30 @@ class ResultWriter:
                 self._start_flush()
 
     def _write_whole_chunks(self, pieces: dict[str, np.ndarray], end: int) -> None:
-        """Write the held samples and ``pieces`` (samples ``_in_file + held`` .. ``end``) up
-        to the last whole chunk boundary; hold the rest for the next piece."""
+        """Write the held samples and ``pieces`` (the samples from ``_in_file`` to ``end``)
+        up to the last whole chunk boundary; hold the rest (copied) for the next piece."""
         boundary = end // self._time_chunk * self._time_chunk
         for name in self._streamed:
-            held = self._held.get(name)
-            values = pieces[name] if held is None else np.concatenate([held, pieces[name]])
-            cut = max(boundary - self._in_file, 0)
-            if cut:
-                self._nc.variables[name][self._in_file:self._in_file + cut] = values[:cut]
-            if cut < len(values):
-                self._held[name] = values[cut:].copy()
-            else:
-                self._held.pop(name, None)
+            position = self._in_file
+            kept = []
+            for values in [*self._held.pop(name, []), pieces[name]]:
+                cut = min(max(boundary - position, 0), len(values))
+                if cut:
+                    self._nc.variables[name][position:position + cut] = values[:cut]
+                if cut < len(values):
+                    kept.append(values[cut:].copy() if values is pieces[name] else values[cut:])
+                position += len(values)
+            if kept:
+                self._held[name] = kept
         self._in_file = max(boundary, self._in_file)
 
     def _write_held(self) -> None:
         """Write the samples held back (the end of the record: a last, partial chunk)."""
-        for name, values in self._held.items():
-            self._nc.variables[name][self._in_file:self._in_file + len(values)] = values
+        for name, held in self._held.items():
+            position = self._in_file
+            for values in held:
+                self._nc.variables[name][position:position + len(values)] = values
+                position += len(values)
         self._held.clear()
         self._in_file = self.samples
 
@@ -379,12 +397,16 @@ class ResultWriter:
         except OSError as exc:
             raise InputError(f"output file '{self.path}': cannot be written ({exc})") from None
         self._nc.set_auto_mask(False)
-        create_file(self._nc, ds, encoding, attrs)
         self._streamed = [name for name, var in ds.variables.items() if "time" in var.dims]
         self._time_chunk = chunk
-        for name in self._streamed:  # a small chunk cache per variable: memory flat in run
-            self._limit_chunk_cache(self._nc.variables[name])  # length (HDF5 keeps up to
-            # 64 MB of chunks per variable by default, 1.5 GB for a full result)
+
+        def prepare(name: str, variable) -> None:  # a small chunk cache per variable: memory
+            if name in self._streamed:  # flat in run length (HDF5 keeps up to 64 MB of chunks
+                self._limit_chunk_cache(variable)  # per variable by default, 1.5 GB for a
+                # full result); set before the data go in (setting it reopens the HDF5
+                # dataset, which flushes: compresses what it holds)
+
+        create_file(self._nc, ds, encoding, attrs, prepare)
         self.samples = self._in_file = ds.sizes.get("time", 0)
 
     @staticmethod

@@ -1,7 +1,12 @@
 """The result file's first piece, written with netCDF4 directly (resultfile.create_file),
 is laid out exactly as xarray's to_netcdf (netCDF4 engine) lays out the same Dataset with
 the same encoding: dimensions, variables, storage types, filters, chunks, attributes and
-stored bytes, in the same order; read back by xarray, the two are identical."""
+stored bytes, in the same order; read back by xarray, the two are identical.  One
+exception: the time coordinate (no compression, no chunk length of its own) gets netCDF's
+default chunk length for a record variable; xarray, writing each variable as soon as it is
+defined, gets that default fitted to the records already written (create_file defines
+everything first: a definition after data flushes, i.e. compresses, in the caller's
+thread)."""
 
 from __future__ import annotations
 
@@ -47,6 +52,10 @@ def test_first_piece_is_laid_out_as_xarray_would(tmp_path, precision, compressio
     assert direct["dims"] == expected["dims"]
     assert [v[0] for v in direct["variables"]] == [v[0] for v in expected["variables"]]
     for got, want in zip(direct["variables"], expected["variables"]):
+        if got[0] == "time":  # chunk length aside (index 3): see the module's docstring
+            assert got[:3] + got[4:] == want[:3] + want[4:]
+            assert isinstance(got[3], list) and isinstance(want[3], list)  # both chunked
+            continue
         assert got == want, got[0]
     assert direct["attrs"] == expected["attrs"]
     with xr.open_dataset(tmp_path / "direct.nc") as a, \
