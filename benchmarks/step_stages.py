@@ -2,7 +2,7 @@
 the full coupled step and each of its stages, as ratios to a baseline timed in the same
 process.
 
-Run:  python benchmarks/step_stages.py [--rounds 7] [--calls 2000] [--json]
+Run:  python benchmarks/step_stages.py [--rounds 7] [--calls 2000] [--json] [--one-thread]
 
 On the default scenario (300 km/h, dt 1e-5 s, order-20 polygon, per-roller bearings,
 8-slab moving window), from the static equilibrium advanced by a few hundred steps so
@@ -12,7 +12,10 @@ processes on a shared machine only ever add time).  The baseline is one Zhai pre
 update of the whole state vector (memory-bound, the same work in every revision).  The
 track stages are the parts of ``track_accelerations`` in its order; they run on the
 state the step leaves, so their sum matches ``track_accelerations`` within the noise.
-BLAS and numba are put on one thread before numpy is imported.
+BLAS and numba are put on one thread before numpy is imported.  "full step, two threads"
+is the same step split over two cores (``simulation.kernel.advance_pair``), with the two
+halves it runs side by side; it needs both cores free (another busy process makes it
+slower than one thread: the spin barriers wait for a descheduled partner).
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from axlebox.scenario import scenario_from_dict  # noqa: E402
 from axlebox.simulation import assemble  # noqa: E402
 from axlebox.simulation import kernel as ck  # noqa: E402
 from axlebox.simulation.run import allocate_outputs, initial_state  # noqa: E402
+from axlebox.simulation.threads import advance_two_threads  # noqa: E402
 from axlebox.solver.zhai import zhai_predict  # noqa: E402
 from axlebox.track import kernel as tk  # noqa: E402
 from axlebox.vehicle import kernel as vk  # noqa: E402
@@ -51,6 +55,27 @@ NEVER = 1 << 40  # output stride that records nothing
 def _full_step(m, w, X, V, A, A_prev, clock, out, out_index, n):
     return ck.advance(m, w, X, V, A, A_prev, clock, 1e-5, 0.5, 0.5, n, NEVER, 0.0, out,
                       out_index)
+
+
+def _pair_step(m, w, X, V, A, A_prev, clock, out, out_index, n):
+    """The full step on two threads (advance_pair, one call of n steps)."""
+    args = (m, w, X, V, A, A_prev, clock, 1e-5, 0.5, 0.5, n, NEVER, 0.0, out, out_index)
+    return advance_two_threads(args)
+
+
+@njit(cache=True)
+def _track_half(m, w, X, V, A, n):
+    """Thread 0's half of the two-thread step: the track's modal forces."""
+    nv = m.n_vehicle
+    for _ in range(n):
+        tk.track_forces(m.track, w.track_ws, X[nv:], V[nv:], A[nv:])
+
+
+@njit(cache=True)
+def _vehicle_half(m, w, X, V, n):
+    """Thread 1's half: vehicle, bearing and contact forces with the rails under the wheels."""
+    for _ in range(n):
+        ck.vehicle_side_forces(m, w, X, V, 0.3)
 
 
 @njit(cache=True)
@@ -155,7 +180,7 @@ def _best_us(func, args, calls, rounds):
     return best / calls * 1e6
 
 
-def measure(calls: int = 2000, rounds: int = 7) -> dict:
+def measure(calls: int = 2000, rounds: int = 7, pairs: bool = True) -> dict:
     model = assemble(scenario_from_dict(SCENARIO))
     m = model.arrays
     state, w, _ = initial_state(model)
@@ -169,6 +194,13 @@ def measure(calls: int = 2000, rounds: int = 7) -> dict:
                                 calls, rounds)}
     res["full step"] = _best_us(_full_step, (m, w, Xs, Vs, As, Aps, cs, out, idx), calls,
                                 rounds)
+    if pairs:
+        res["full step, two threads"] = _best_us(_pair_step, (m, w, Xs, Vs, As, Aps, cs, out,
+                                                             idx), calls, rounds)
+        res["  thread 0: track forces"] = _best_us(_track_half, (m, w, X, V, A.copy()),
+                                                   calls, rounds)
+        res["  thread 1: vehicle side"] = _best_us(_vehicle_half, (m, w, X, V), calls,
+                                                   rounds)
     res["vehicle forces"] = _best_us(_vehicle, (m, w, X, V), calls, rounds)
     res["bearings (8)"] = _best_us(_bearings, (m, w, X, V), calls, rounds)
     res["wheel basis"] = _best_us(_wheel_basis, (m, w), calls, rounds)
@@ -189,8 +221,10 @@ def main(argv=None) -> int:
     parser.add_argument("--calls", type=int, default=2000)
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--json", action="store_true", help="also print the numbers as JSON")
+    parser.add_argument("--one-thread", action="store_true",
+                        help="leave out the two-thread step (it needs two free cores)")
     args = parser.parse_args(argv)
-    res = measure(args.calls, args.rounds)
+    res = measure(args.calls, args.rounds, not args.one_thread)
     base = res["baseline"]
     print(f"{'stage':32s} {'us':>8s} {'x baseline':>11s}")
     for name, us in res.items():

@@ -302,7 +302,15 @@ def record_sample(m, w, X, V, A, time, carrier, out, i):
     """Write output row i from the current state and the workspace of its evaluation.
 
     Buffers allocated with zero rows (channel groups not requested, see
-    ``axlebox.results.OUTPUT_BUFFERS``) are skipped, and so is the work they need."""
+    ``axlebox.results.OUTPUT_BUFFERS``) are skipped, and so is the work they need.  The
+    two parts write different buffers (the two-thread step records them side by side)."""
+    record_vehicle_and_track(m, w, X, V, A, time, out, i)
+    record_bearings(m, w, X, V, carrier, out, i)
+
+
+@njit(cache=True)
+def record_vehicle_and_track(m, w, X, V, A, time, out, i):
+    """Row i of the time, vehicle, contact, rail and fastener/slab outputs."""
     nv = m.n_vehicle
     out.time[i] = time
     if out.displacement.shape[0] > 0:
@@ -315,21 +323,6 @@ def record_sample(m, w, X, V, A, time, carrier, out, i):
         out.delta_r[i] = w.delta_r
     if out.rail_kin.shape[0] > 0:
         out.rail_kin[i] = w.rail_kin
-    if m.has_bearings and out.cage_angle.shape[0] > 0:
-        data = m.vehicle
-        for k in range(N_WHEELS):
-            ws = data.bearing_wheelset[k]
-            rolling = carrier - X[data.body_dofs[data.wheelset_bodies[ws], 4]]
-            inner_ring_speed = m.spin_speed - V[data.body_dofs[data.wheelset_bodies[ws], 4]]
-            out.cage_angle[i, k] = m.cage_offsets[k] + m.bearing.cage_speed_ratio * rolling
-            if out.bearing_force.shape[0] > 0:
-                for c in range(3):
-                    out.bearing_force[i, k, c] = w.journal_force[k, c]
-                    out.bearing_disp[i, k, c] = w.rel_disp[k, c]
-            if out.q_outer.shape[0] > 0:
-                out.q_outer[i, k] = w.q_outer[k]
-                inner_and_flange_loads(w.q_outer[k], inner_ring_speed, m.bearing,
-                                       out.q_inner[i, k], out.q_flange[i, k])
     if out.fastener_force.shape[0] == 0:
         return
     q = X[nv:]
@@ -346,6 +339,28 @@ def record_sample(m, w, X, V, A, time, carrier, out, i):
             for mode in range(tr.n_s):
                 slab_disp += tr.seat_shape[row, mode] * q[base + mode]
         out.slab_disp[i, k] = slab_disp
+
+
+@njit(cache=True)
+def record_bearings(m, w, X, V, carrier, out, i):
+    """Row i of the bearing outputs: cage angles, journal forces and displacements, and
+    the roller loads (outer from the step; inner and flange from the roller equilibrium)."""
+    if not (m.has_bearings and out.cage_angle.shape[0] > 0):
+        return
+    data = m.vehicle
+    for k in range(N_WHEELS):
+        ws = data.bearing_wheelset[k]
+        rolling = carrier - X[data.body_dofs[data.wheelset_bodies[ws], 4]]
+        inner_ring_speed = m.spin_speed - V[data.body_dofs[data.wheelset_bodies[ws], 4]]
+        out.cage_angle[i, k] = m.cage_offsets[k] + m.bearing.cage_speed_ratio * rolling
+        if out.bearing_force.shape[0] > 0:
+            for c in range(3):
+                out.bearing_force[i, k, c] = w.journal_force[k, c]
+                out.bearing_disp[i, k, c] = w.rel_disp[k, c]
+        if out.q_outer.shape[0] > 0:
+            out.q_outer[i, k] = w.q_outer[k]
+            inner_and_flange_loads(w.q_outer[k], inner_ring_speed, m.bearing,
+                                   out.q_inner[i, k], out.q_flange[i, k])
 
 
 @njit(cache=True)
@@ -407,8 +422,9 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
 #      thread 1: vehicle, bearing and contact forces (the rails under the wheels, and the
 #      wheel loads on the rails); barrier;
 #   3  its part of A_{n+1}: rail modes with the wheel loads and 1/m, vehicle M^-1 F;
-#      at output steps both check their part is finite and thread 0 records, between two
-#      more barriers (no part is predicted before it is recorded).
+#      at output steps both check their part is finite and record (thread 1 the
+#      bearings, thread 0 the rest), between two more barriers (no part is predicted
+#      before it is recorded).
 # Every number is computed by the same functions in the same order as in :func:`advance`
 # (the parts are independent), so the results are the same to the last bit.
 # slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), window shift
@@ -540,12 +556,17 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                 if me == 0:
                     clock[T_STATUS_T] = time
                 return STATUS_NOT_FINITE
-            if me == 0 and is_recorded(step, time, stride, record_from, dt, out_index,
-                                       out.time.shape[0]):
-                record_sample(m, w, X, V, A, time - record_from, carrier, out,
-                              out_index[0])
-                out_index[0] += 1
+            if is_recorded(step, time, stride, record_from, dt, out_index,
+                           out.time.shape[0]):
+                if me == 0:
+                    record_vehicle_and_track(m, w, X, V, A, time - record_from, out,
+                                             out_index[0])
+                else:
+                    record_bearings(m, w, X, V, carrier, out, out_index[0])
             count += 1
             if not sync.meet(flags, me, count, patience):
                 return STATUS_PARTNER_LOST
+            if me == 0 and is_recorded(step, time, stride, record_from, dt, out_index,
+                                       out.time.shape[0]):
+                out_index[0] += 1  # after both have written the row
     return STATUS_OK
