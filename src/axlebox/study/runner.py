@@ -143,7 +143,9 @@ def compute_case(scenario_toml: str, channels: list[str],
     worker = f"{socket.gethostname()}:{os.getpid()}"
     try:
         scenario = scenario_from_toml(scenario_toml, origin="sweep case")
-        ds = simulate(scenario, progress=progress)
+        # one thread per case: a sweep spreads its cases over the cores instead (a case's
+        # two-thread step beside another case would only fight it for a core)
+        ds = simulate(scenario, progress=progress, threads=1)
         ds.attrs["scenario_name"] = scenario.name
         bad = non_finite_variables(ds)
         if bad:
