@@ -213,35 +213,47 @@ def _wheel_contacts(m, w, Xv, Vv, carrier, out_force):
 
 
 @njit(cache=True)
-def vehicle_side_forces(m, w, X, V, carrier):
-    """Everything of :func:`coupled_accelerations` but the track's modal forces and the
-    scaling by the masses: the vehicle's suspension, gravity and gyroscopic forces and the
-    bearing forces (into ``w.vehicle_force``), the rail kinematics under the wheels, and
-    the wheel-rail contacts (forces on the wheelsets; their reactions on the rails into
-    ``w.wheel_loads``).  Reads the track state, writes no part of the track's A.  Returns
-    the 1-based index of a wheel beyond its contact table, or 0."""
+def vehicle_and_bearing_forces(m, w, X, V, carrier):
+    """The vehicle's suspension, gravity and gyroscopic forces and the per-roller bearing
+    forces, into ``w.vehicle_force`` (the vehicle state only)."""
     nv = m.n_vehicle
-    Xv = X[:nv]
-    Vv = V[:nv]
+    data = m.vehicle
+    vk.vehicle_forces(data, X[:nv], V[:nv], m.spin_speed, w.vehicle_force)
+    if m.has_bearings:
+        vk.add_bearing_forces(data, X[:nv], V[:nv], carrier, m.bearing, m.cage_offsets,
+                              w.q_outer, w.rel_disp, w.rel_vel, w.journal_force,
+                              w.vehicle_force)
+
+
+@njit(cache=True)
+def rails_under_wheels(m, w, X, V):
+    """The modal basis at the wheels and the rail kinematics under them (``w.rail_kin``;
+    the track state only).  The car's wheels are in the track kernel's paired layout
+    (both wheels of a wheelset at one x): one basis row per wheelset; otherwise one per
+    wheel (same numbers)."""
+    nv = m.n_vehicle
+    tr = m.track
     q = X[nv:]
     qd = V[nv:]
-    force = w.vehicle_force
-    # sub-tuples bound once (measured ~0.7 us per step less than naming them per call)
-    tr = m.track
-    data = m.vehicle
-    vk.vehicle_forces(data, Xv, Vv, m.spin_speed, force)
-    if m.has_bearings:
-        vk.add_bearing_forces(data, Xv, Vv, carrier, m.bearing, m.cage_offsets,
-                              w.q_outer, w.rel_disp, w.rel_vel, w.journal_force, force)
-    # the car's wheels are in the track kernel's paired layout (both wheels of a wheelset
-    # at one x): one basis row per wheelset; otherwise one per wheel (same numbers)
     if tk.wheelsets_paired(m.wheel_rail, w.wheel_x):
         tk.wheelset_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
         tk.rail_at_wheelsets(tr, q, qd, w.basis_sin, w.basis_cos, w.rail_kin)
     else:
         tk.wheel_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
         tk.rail_at_wheels(tr, q, qd, m.wheel_rail, w.basis_sin, w.basis_cos, w.rail_kin)
-    return _wheel_contacts(m, w, Xv, Vv, carrier, force)
+
+
+@njit(cache=True)
+def vehicle_side_forces(m, w, X, V, carrier):
+    """Everything of :func:`coupled_accelerations` but the track's modal forces and the
+    scaling by the masses: :func:`vehicle_and_bearing_forces`,
+    :func:`rails_under_wheels`, and the wheel-rail contacts (forces on the wheelsets;
+    their reactions on the rails into ``w.wheel_loads``).  Writes no part of A.  Returns
+    the 1-based index of a wheel beyond its contact table, or 0."""
+    nv = m.n_vehicle
+    vehicle_and_bearing_forces(m, w, X, V, carrier)
+    rails_under_wheels(m, w, X, V)
+    return _wheel_contacts(m, w, X[:nv], V[:nv], carrier, w.vehicle_force)
 
 
 @njit(cache=True)
@@ -304,13 +316,15 @@ def record_sample(m, w, X, V, A, time, carrier, out, i):
     Buffers allocated with zero rows (channel groups not requested, see
     ``axlebox.results.OUTPUT_BUFFERS``) are skipped, and so is the work they need.  The
     two parts write different buffers (the two-thread step records them side by side)."""
-    record_vehicle_and_track(m, w, X, V, A, time, out, i)
-    record_bearings(m, w, X, V, carrier, out, i)
+    record_vehicle(m, w, X, V, A, time, carrier, out, i)
+    record_track(m, w, X, out, i)
 
 
 @njit(cache=True)
-def record_vehicle_and_track(m, w, X, V, A, time, out, i):
-    """Row i of the time, vehicle, contact, rail and fastener/slab outputs."""
+def record_vehicle(m, w, X, V, A, time, carrier, out, i):
+    """Row i of the time, the vehicle DOFs, the contacts and the bearings (cage angles,
+    journal forces and displacements, roller loads: outer from the step, inner and flange
+    from the roller equilibrium)."""
     nv = m.n_vehicle
     out.time[i] = time
     if out.displacement.shape[0] > 0:
@@ -321,11 +335,32 @@ def record_vehicle_and_track(m, w, X, V, A, time, out, i):
     if out.contact.shape[0] > 0:
         out.contact[i] = w.contact_out
         out.delta_r[i] = w.delta_r
+    if m.has_bearings and out.cage_angle.shape[0] > 0:
+        data = m.vehicle
+        for k in range(N_WHEELS):
+            ws = data.bearing_wheelset[k]
+            rolling = carrier - X[data.body_dofs[data.wheelset_bodies[ws], 4]]
+            inner_ring_speed = m.spin_speed - V[data.body_dofs[data.wheelset_bodies[ws], 4]]
+            out.cage_angle[i, k] = m.cage_offsets[k] + m.bearing.cage_speed_ratio * rolling
+            if out.bearing_force.shape[0] > 0:
+                for c in range(3):
+                    out.bearing_force[i, k, c] = w.journal_force[k, c]
+                    out.bearing_disp[i, k, c] = w.rel_disp[k, c]
+            if out.q_outer.shape[0] > 0:
+                out.q_outer[i, k] = w.q_outer[k]
+                inner_and_flange_loads(w.q_outer[k], inner_ring_speed, m.bearing,
+                                       out.q_inner[i, k], out.q_flange[i, k])
+
+
+@njit(cache=True)
+def record_track(m, w, X, out, i):
+    """Row i of the rails under the wheels and the fastener forces and slab displacements
+    at the fasteners nearest the wheels."""
     if out.rail_kin.shape[0] > 0:
         out.rail_kin[i] = w.rail_kin
     if out.fastener_force.shape[0] == 0:
         return
-    q = X[nv:]
+    q = X[m.n_vehicle:]
     tr = m.track
     for k in range(N_WHEELS):
         j = _nearest_fastener(m, w.wheel_x[k])
@@ -342,28 +377,6 @@ def record_vehicle_and_track(m, w, X, V, A, time, out, i):
 
 
 @njit(cache=True)
-def record_bearings(m, w, X, V, carrier, out, i):
-    """Row i of the bearing outputs: cage angles, journal forces and displacements, and
-    the roller loads (outer from the step; inner and flange from the roller equilibrium)."""
-    if not (m.has_bearings and out.cage_angle.shape[0] > 0):
-        return
-    data = m.vehicle
-    for k in range(N_WHEELS):
-        ws = data.bearing_wheelset[k]
-        rolling = carrier - X[data.body_dofs[data.wheelset_bodies[ws], 4]]
-        inner_ring_speed = m.spin_speed - V[data.body_dofs[data.wheelset_bodies[ws], 4]]
-        out.cage_angle[i, k] = m.cage_offsets[k] + m.bearing.cage_speed_ratio * rolling
-        if out.bearing_force.shape[0] > 0:
-            for c in range(3):
-                out.bearing_force[i, k, c] = w.journal_force[k, c]
-                out.bearing_disp[i, k, c] = w.rel_disp[k, c]
-        if out.q_outer.shape[0] > 0:
-            out.q_outer[i, k] = w.q_outer[k]
-            inner_and_flange_loads(w.q_outer[k], inner_ring_speed, m.bearing,
-                                   out.q_inner[i, k], out.q_flange[i, k])
-
-
-@njit(cache=True)
 def _all_finite(X, n):
     for i in range(n):
         if not math.isfinite(X[i]):
@@ -371,7 +384,7 @@ def _all_finite(X, n):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_from, out,
             out_index):
     """Advance the coupled state by up to ``n_steps`` steps of dt with Zhai's scheme
@@ -380,7 +393,8 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
     ``clock`` float64[8] (T_* indices): time, carrier angle, window origin, step count,
     first-step flag; on a failure the time and wheel are left in T_STATUS_*.  Every
     ``stride``-th step with time >= ``record_from`` is written to row ``out_index[0]`` of
-    ``out`` (incremented).  Returns a STATUS_* code."""
+    ``out`` (incremented).  Returns a STATUS_* code.  Runs without the GIL (another
+    Python thread, e.g. one writing the previous piece, goes on meanwhile)."""
     n_total = X.shape[0]
     nv = m.n_vehicle
     tr = m.track
@@ -412,66 +426,57 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
     return STATUS_OK
 
 
-# The two-thread step (:func:`advance_pair`).  Each thread owns a part of the state:
-# thread 0 the left rail's modes, thread 1 the vehicle, the right rail and the slabs.  A
-# step n -> n + 1 is, per thread:
-#   1  Zhai's predictor on its part (elementwise: a part needs only its own A_n), the
-#      clock; barrier (both rails' X_{n+1} are needed below); the window shift if due
-#      (thread 0, then a barrier);
-#   2  thread 0: the track's modal forces (pads, DSTs, absorbers: the track state only);
-#      thread 1: vehicle, bearing and contact forces (the rails under the wheels, and the
-#      wheel loads on the rails); barrier;
-#   3  its part of A_{n+1}: rail modes with the wheel loads and 1/m, vehicle M^-1 F;
-#      at output steps both check their part is finite and record (thread 1 the
-#      bearings, thread 0 the rest), between two more barriers (no part is predicted
-#      before it is recorded).
-# Every number is computed by the same functions in the same order as in :func:`advance`
-# (the parts are independent), so the results are the same to the last bit.
-# slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), window shift
-# (0 -> 1), part finite (one per thread), the barrier's patience (sync.meet; set by the caller)
-SH_BEYOND, SH_SHIFT, SH_FINITE, SH_PATIENCE = 0, 1, 2, 4
-SHARED_SIZE = 5
-
-
-@njit(cache=True)
-def _part_finite(m, A, me):
-    nv = m.n_vehicle
-    lo, hi = nv + m.track.off_rail[0], nv + m.track.off_rail[1]
-    if me == 0:
-        return _all_finite(A[lo:hi], hi - lo)
-    return _all_finite(A[:nv], nv) and _all_finite(A[hi:], A.shape[0] - hi)
+# The two-thread step (:func:`advance_pair`).  Each thread owns a part of the state and
+# is the only one to touch its large arrays: thread 0 the track (rail modes, slabs: X, V,
+# A, the modal basis, the track workspace), thread 1 the vehicle (its DOFs, bearings,
+# contacts).  What crosses between the cores per step is small: the rail kinematics under
+# the wheels and the wheel positions (0 -> 1), the wheel loads on the rails (1 -> 0).
+# (Measured on the 2-core machine: a split that passed the track state itself across,
+# 47 kB per step, spent ~15 us per step in cache-to-cache transfers.)  A step n -> n + 1:
+#   thread 0: predictor on the track, the window shift if due, basis and rail kinematics
+#             at the wheels | K | the track's modal forces | L | the wheel loads and 1/m;
+#   thread 1: predictor on the vehicle, vehicle and bearing forces | K | the contacts
+#             | L | the vehicle's M^-1 F;
+# with barriers K and L; at output steps both check their part is finite, meet, and
+# record their part of the row.  Every number is computed by the same functions in the
+# same order as in :func:`advance` (the parts are independent), so the results are the
+# same to the last bit.
+# slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), part finite
+# (one per thread), the barrier's patience (sync.meet; set by the caller)
+SH_BEYOND, SH_FINITE, SH_PATIENCE = 0, 1, 3
+SHARED_SIZE = 4
 
 
 @njit(cache=True)
 def _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me):
     nv = m.n_vehicle
-    lo, hi = nv + m.track.off_rail[0], nv + m.track.off_rail[1]
     if me == 0:
-        zhai_predict_general(X[lo:hi], V[lo:hi], A[lo:hi], A_prev[lo:hi], dt, first, psi, phi)
+        zhai_predict_general(X[nv:], V[nv:], A[nv:], A_prev[nv:], dt, first, psi, phi)
     else:
         zhai_predict_general(X[:nv], V[:nv], A[:nv], A_prev[:nv], dt, first, psi, phi)
-        zhai_predict_general(X[hi:], V[hi:], A[hi:], A_prev[hi:], dt, first, psi, phi)
 
 
 @njit(cache=True)
-def _part_accelerations(m, w, A, me):
-    """Phase A's first half: thread ``me``'s part of A from the forces of phase B."""
+def _part_finite(m, A, me):
     nv = m.n_vehicle
-    qdd = A[nv:]
     if me == 0:
-        tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 0)
-    else:
-        tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 1)
-        tk.slab_accelerations(m.track, qdd)
-        vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
+        return _all_finite(A[nv:], A.shape[0] - nv)
+    return _all_finite(A[:nv], nv)
+
+
+@njit(cache=True)
+def _track_accelerations_from_forces(m, w, A):
+    """The track's A from its modal forces in A[nv:] and the wheel loads (thread 0)."""
+    qdd = A[m.n_vehicle:]
+    tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 0)
+    tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 1)
+    tk.slab_accelerations(m.track, qdd)
 
 
 def pair_possible(m) -> bool:
     """Whether :func:`advance_pair` can run model ``m``: the wheels in the track kernel's
-    paired layout and fasteners on a DST window (the model car on the default tracks)."""
-    tr = m.track
-    paired = bool(tk.wheelsets_paired(m.wheel_rail, m.wheel_x0))
-    return paired and tr.n_f > 0 and tr.transform == tk.TRANSFORM_DST
+    paired layout (the model car)."""
+    return bool(tk.wheelsets_paired(m.wheel_rail, m.wheel_x0))
 
 
 @njit(cache=True, nogil=True)
@@ -480,20 +485,19 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     """:func:`advance` on two threads: call it with ``me`` = 0 and 1 at the same time from
     two threads, with the same arguments otherwise (``flags`` from
     :func:`axlebox.solver.sync.new_flags`, ``shared`` an int64 array of SHARED_SIZE with
-    the barrier's patience in slot SH_PATIENCE);
-    see the comment above for who does what.  Thread 0's return value is the status
-    (STATUS_PARTNER_LOST if the other thread stopped meeting); the state is complete once
-    both have returned.  Requires :func:`pair_possible`."""
+    the barrier's patience in slot SH_PATIENCE); see the comment above for who does what.
+    Thread 0's return value is the status (STATUS_PARTNER_LOST if the other thread
+    stopped meeting); the state is complete once both have returned.  Requires
+    :func:`pair_possible`."""
     nv = m.n_vehicle
     tr = m.track
-    q = X[nv:]
-    qd = V[nv:]
     patience = shared[SH_PATIENCE]
     first = clock[T_FIRST] > 0.0
     step_count = clock[T_STEP]
     carrier = clock[T_CARRIER]
     origin = clock[T_WINDOW_ORIGIN]
-    time = clock[T_TIME]
+    row = out_index[0]
+    capacity = out.time.shape[0]
     if me == 0:
         tk.begin_stepping(tr, w.track_ws, dt)  # loss-factor pads advance once per step
         w.track_origin[0] = origin
@@ -501,8 +505,6 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     if not sync.meet(flags, me, count, patience):
         return STATUS_PARTNER_LOST
     for _ in range(n_steps):
-        # phase A (the accelerations of the previous step's phase B are in place after
-        # the first step; on entry A is complete)
         _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me)
         first = False
         step_count += 1.0
@@ -515,28 +517,23 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
             clock[T_TIME] = time
             clock[T_CARRIER] = carrier
             wheel_positions(m, origin, time, w.wheel_x)
-            x_rear = w.wheel_x[0]
-            for i in range(N_WHEELS):
-                x_rear = min(x_rear, w.wheel_x[i])
-            shared[SH_SHIFT] = 1 if m.use_window and x_rear >= m.shift_beyond else 0
-        count += 1
-        if not sync.meet(flags, me, count, patience):
-            return STATUS_PARTNER_LOST
-        if shared[SH_SHIFT] == 1:
-            if me == 0:  # as in advance: the window moves after the predictor
+            if m.use_window:  # as in advance: the window moves after the predictor
                 origin += tk.window_step(tr, m.window, m.shift_beyond, w.wheel_x, X[nv:],
                                          V[nv:], A_prev[nv:], w.track_ws)
                 clock[T_WINDOW_ORIGIN] = origin
                 w.track_origin[0] = origin
-            count += 1
-            if not sync.meet(flags, me, count, patience):
-                return STATUS_PARTNER_LOST
-        # phase B
-        if me == 0:
-            tk.track_forces(tr, w.track_ws, q, qd, A[nv:])
+            rails_under_wheels(m, w, X, V)
         else:
-            shared[SH_BEYOND] = vehicle_side_forces(m, w, X, V, carrier)
-        count += 1
+            vehicle_and_bearing_forces(m, w, X, V, carrier)
+        count += 1  # K: the rails under the wheels are known
+        if not sync.meet(flags, me, count, patience):
+            return STATUS_PARTNER_LOST
+        if me == 0:
+            tk.track_forces(tr, w.track_ws, X[nv:], V[nv:], A[nv:])
+        else:
+            shared[SH_BEYOND] = _wheel_contacts(m, w, X[:nv], V[:nv], carrier,
+                                                w.vehicle_force)
+        count += 1  # L: the wheel loads are known
         if not sync.meet(flags, me, count, patience):
             return STATUS_PARTNER_LOST
         beyond = shared[SH_BEYOND]
@@ -545,9 +542,11 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                 clock[T_STATUS_T] = time
                 clock[T_STATUS_WHEEL] = beyond
             return STATUS_OUT_OF_TABLE
-        _part_accelerations(m, w, A, me)
+        if me == 0:
+            _track_accelerations_from_forces(m, w, A)
+        else:
+            vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
         if step % stride == 0:
-            # phase C
             shared[SH_FINITE + me] = 1 if _part_finite(m, A, me) else 0
             count += 1
             if not sync.meet(flags, me, count, patience):
@@ -556,17 +555,12 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                 if me == 0:
                     clock[T_STATUS_T] = time
                 return STATUS_NOT_FINITE
-            if is_recorded(step, time, stride, record_from, dt, out_index,
-                           out.time.shape[0]):
+            if time >= record_from - 0.5 * dt and row < capacity:  # as is_recorded
                 if me == 0:
-                    record_vehicle_and_track(m, w, X, V, A, time - record_from, out,
-                                             out_index[0])
+                    record_track(m, w, X, out, row)
                 else:
-                    record_bearings(m, w, X, V, carrier, out, out_index[0])
-            count += 1
-            if not sync.meet(flags, me, count, patience):
-                return STATUS_PARTNER_LOST
-            if me == 0 and is_recorded(step, time, stride, record_from, dt, out_index,
-                                       out.time.shape[0]):
-                out_index[0] += 1  # after both have written the row
+                    record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row)
+                row += 1
+    if me == 0:
+        out_index[0] = row
     return STATUS_OK
