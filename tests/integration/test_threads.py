@@ -11,7 +11,8 @@ from axlebox.scenario import scenario_from_dict
 from axlebox.simulation import assemble, simulate
 from axlebox.simulation import kernel as ck
 from axlebox.simulation.run import allocate_outputs, initial_state
-from axlebox.simulation.threads import Stepper, advance_two_threads, resolve_threads
+from axlebox.simulation.threads import (PROBE_STEPS, REPROBE_EVERY, Stepper,
+                                       advance_two_threads, resolve_threads)
 
 POLYGON = [{"wheelset": 1, "harmonics": [{"order": 20, "amplitude": 1e-5}]}]
 
@@ -130,29 +131,42 @@ class _FakeClock:
 def test_auto_measures_both_ways_and_keeps_the_faster():
     clock = _FakeClock()
     cost = {1: 40e-6, 2: 22e-6}  # seconds per step of each way
-    ran = []
+    ran = []  # (way, steps)
 
     def way(k):
         def advance(n):
-            ran.append(k)
+            ran.append((k, n))
             clock.now += cost[k] * n
             return 0
         return advance
 
     stepper = Stepper("auto", way(1), way(2), clock)
-    for _ in range(24):
+    stepper.advance(2000)
+    # one step each to load the compiled loops, a probe each, then the faster
+    assert ran == [(1, 1), (2, 1), (1, PROBE_STEPS), (2, PROBE_STEPS),
+                   (2, 2000 - 2 - 2 * PROBE_STEPS)]
+    assert sum(n for _, n in ran) == 2000
+    for _ in range(REPROBE_EVERY - 1):
         stepper.advance(2000)
-    # two chunks each first (the first of each loads its compiled loop), then the faster,
-    # with the slower re-measured every 12 chunks
-    assert ran[:4] == [1, 2, 1, 2]
-    assert ran[4:12] == [2] * 8
-    assert ran[12] == 1 and ran[13:] == [2] * 11
+    assert ran[-1] == (2, 2000)
+    del ran[:]
+    stepper.advance(2000)  # the slower way is re-measured at the start of a chunk
+    assert ran == [(1, PROBE_STEPS), (2, 2000 - PROBE_STEPS)]
     assert stepper.used == "1 and 2"
-    # the machine gets busy: the pair becomes slower, and auto goes back to one thread
-    cost[2] = 90e-6
-    for _ in range(14):
+    # the machine gets busy: the pair becomes 10x slower; one probe of it, and auto keeps
+    # to one thread
+    cost[2] = 220e-6
+    del ran[:]
+    for _ in range(REPROBE_EVERY):
         stepper.advance(2000)
-    assert ran[-1] == 1
+    assert ran[-1][0] == 1
+    # the chunk that found it out, and one probe since
+    assert sum(n for k, n in ran if k == 2) == 2000 + PROBE_STEPS
+
+
+def test_a_failing_way_stops_the_chunk():
+    stepper = Stepper("auto", lambda n: 0, lambda n: 2)
+    assert stepper.advance(2000) == 2
 
 
 def test_fixed_choices_run_one_way_only():

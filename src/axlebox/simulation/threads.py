@@ -29,7 +29,10 @@ from axlebox.solver import sync
 THREADS_ENV = "AXLEBOX_THREADS"
 THREAD_CHOICES = ("1", "2", "auto")
 #: chunks between two re-measurements of the slower way under "auto"
-REPROBE_EVERY = 12
+REPROBE_EVERY = 8
+#: steps of one probe of a way under "auto" (~5-10 ms; on a machine with a core taken
+#: by other work, the two-thread step can be 10x slower than one thread)
+PROBE_STEPS = 250
 
 
 def resolve_threads(threads: int | str | None = None) -> int | str:
@@ -69,40 +72,56 @@ def advance_two_threads(args: tuple, patience: int = sync.PATIENCE) -> int:
 
 
 class Stepper:
-    """Advances chunks on one thread or two as ``threads`` says; under "auto" it times
-    the chunks (seconds per step) and uses the faster way, re-measuring the other every
-    :data:`REPROBE_EVERY` chunks.  ``one(n)`` and ``two(n)`` advance n steps."""
+    """Advances chunks on one thread or two as ``threads`` says.  Under "auto" it measures
+    both ways on short probes of :data:`PROBE_STEPS` steps (after one step each that loads
+    the compiled loop), runs each chunk the faster way, and re-measures the slower way
+    every :data:`REPROBE_EVERY` chunks, so a machine whose other work takes a core away
+    costs a probe, not a run.  ``one(n)`` and ``two(n)`` advance n steps."""
 
     def __init__(self, threads: int | str, one: Callable[[int], int],
                  two: Callable[[int], int], clock: Callable[[], float] = time.perf_counter):
         self.threads = threads
-        self.one, self.two = one, two
+        self.ways = {1: one, 2: two}
         self.clock = clock
-        self.seconds_per_step = {1: [], 2: []}  # loaded chunks only (see advance)
+        self.loaded = {1: False, 2: False}
+        self.seconds_per_step = {1: [], 2: []}  # timed runs (the loading steps excluded)
         self.chunks = 0
 
-    def _choice(self) -> int:
-        if self.threads != "auto":
-            return int(self.threads)
+    def _faster(self) -> int:
         one, two = self.seconds_per_step[1], self.seconds_per_step[2]
-        # each way's first chunk loads its compiled loop: not a timing; then one each
-        if len(one) < 2 or len(two) < 2:
-            return 1 if len(one) <= len(two) else 2
-        faster = 1 if one[-1] < two[-1] else 2
-        if self.chunks % REPROBE_EVERY == 0:
-            return 3 - faster
-        return faster
+        return 1 if one[-1] <= two[-1] else 2
+
+    def _plan(self, remaining: int, first_of_chunk: bool) -> tuple[int, int, bool]:
+        """(way, steps, timed) of the next run within a chunk."""
+        if self.threads != "auto":
+            return int(self.threads), remaining, True
+        for way in (1, 2):
+            if not self.loaded[way]:
+                return way, 1, False
+        for way in (1, 2):
+            if not self.seconds_per_step[way]:
+                return way, min(PROBE_STEPS, remaining), True
+        faster = self._faster()
+        if first_of_chunk and self.chunks % REPROBE_EVERY == 0:
+            return 3 - faster, min(PROBE_STEPS, remaining), True
+        return faster, remaining, True
 
     def advance(self, n_steps: int) -> int:
-        way = self._choice()
-        start = self.clock()
-        status = (self.one if way == 1 else self.two)(n_steps)
-        self.seconds_per_step[way].append((self.clock() - start) / max(n_steps, 1))
+        remaining = n_steps
+        while remaining > 0:
+            way, steps, timed = self._plan(remaining, remaining == n_steps)
+            start = self.clock()
+            status = self.ways[way](steps)
+            if timed:
+                self.seconds_per_step[way].append((self.clock() - start) / steps)
+            self.loaded[way] = True
+            remaining -= steps
+            if status != 0:
+                break
         self.chunks += 1
         return status
 
     @property
     def used(self) -> str:
         """Which ways ran: "1", "2" or "1 and 2"."""
-        ran = [str(k) for k in (1, 2) if self.seconds_per_step[k]]
-        return " and ".join(ran)
+        return " and ".join(str(k) for k in (1, 2) if self.loaded[k])
