@@ -17,16 +17,15 @@ its parent):
   process after the command (``python -c pass`` is the floor);
 - ``imports``: every module loaded, wherever the run loads it (the import system's
   ``_load_unlocked`` is timed: lazy imports count here, not in the phase that asks);
-- ``imports_dask``: the modules of dask (xarray imports dask.array when it makes its
-  first Variable, its duck-array check, if dask can be imported);
+- ``imports_dask``: the modules of dask and what they import (xarray imports dask.array
+  when it makes its first Variable, its duck-array check, if dask can be imported);
 - ``numba_load``: numba's first call of each compiled function (cache index read, object
   code loaded, type dispatch): ``Dispatcher._compile_for_args``, also printed per function;
 - ``setup``: resolving and checking the scenario, ``assemble`` (contact table, track,
   margin check, stability check), the static equilibrium;
 - ``stepping``: the compiled time loop (``CoupledSystem.advance``);
 - ``writing``: turning buffers into pieces and writing them (compression, float32), the
-  final flag and rename: what the main thread spends or waits for (a write that overlaps
-  the stepping in another thread is not counted);
+  final flag and rename;
 - ``summary``: reading the file back for the closing lines and printing them;
 - ``other``: the rest (argument parsing, the progress bar is off with ``-q``).
 
@@ -75,8 +74,8 @@ load_unlocked = _frozen_importlib._load_unlocked
 
 def timed_load(spec):
     phase = "imports_dask" if spec.name.partition(".")[0] == "dask" else "imports"
-    if stack and stack[-1] == phase:  # a module its importer's timer already counts
-        return load_unlocked(spec)
+    if stack and stack[-1] in (phase, "imports_dask"):  # its importer's timer counts it
+        return load_unlocked(spec)  # (what dask imports is dask's cost)
     enter(phase)
     try:
         return load_unlocked(spec)
@@ -226,8 +225,9 @@ def main(argv=None) -> int:
         ratio = statistics.median(a) / statistics.median(b) if statistics.median(b) else math.nan
         print(f"  {key:12s} {statistics.median(b):7.3f} {min(b):7.3f} | "
               f"{statistics.median(a):7.3f} {min(a):7.3f} | {ratio:6.3f}")
-    print("numba first call per compiled function [s] (median, before | after; the first one "
-          "also initializes numba's CPU target):")
+    print("numba first call per compiled function [s] (median, before | after; wall time of "
+          "the call, modules it imports included; the first one also initializes numba's "
+          "CPU target):")
     for name in first_calls["after"][0]:
         b = statistics.median(r.get(name, 0.0) for r in first_calls["before"])
         a = statistics.median(r.get(name, 0.0) for r in first_calls["after"])

@@ -28,7 +28,6 @@ import json
 import os
 import signal
 import threading
-from collections.abc import Callable
 from pathlib import Path
 
 import netCDF4
@@ -115,23 +114,17 @@ def netcdf_encoding(ds: xr.Dataset, precision: str = "double", compression: int 
     return encoding
 
 
-def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict,
-                prepare: Callable[[str, netCDF4.Variable], None] | None = None) -> None:
+def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict) -> None:
     """Define and write ``ds`` in the empty, open file ``nc`` as xarray's ``to_netcdf``
     (netCDF4 engine) would with ``encoding`` and ``time`` unlimited: the same dimensions,
     variables, attributes (``_FillValue`` NaN on floats, ``coordinates`` naming the
     non-dimension coordinates a variable shares dimensions with, strings as UTF-8
     character arrays along ``stringN``), storage types, filters and chunks, in the same
     order.  Done here with netCDF4 directly because ``to_netcdf`` imports dask.distributed
-    to look for a scheduler, 0.2-0.4 s of a run.  Everything is defined before any data
-    are written: defining a variable or an attribute after data ends netCDF's define mode
-    again, which flushes the file (HDF5 then compresses the chunks written so far, here,
-    in the caller's thread).  ``prepare(name, variable)``, if given, is called on each
-    numeric variable once it is defined."""
+    to look for a scheduler, 0.2-0.4 s of a run."""
     for dim, size in ds.sizes.items():
         nc.createDimension(dim, None if dim == "time" else size)
     auxiliary = [name for name in ds.coords if name not in ds.dims]
-    writes = []  # (variable, stored values), written once everything is defined
     for name, var in ds.variables.items():
         enc = encoding.get(name, {})
         var_attrs = dict(var.attrs)
@@ -140,7 +133,7 @@ def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict
         if shared:
             var_attrs["coordinates"] = " ".join(shared)
         if var.dtype.kind in "OUS":
-            writes.append(_define_strings(nc, name, var, var_attrs))
+            _create_strings(nc, name, var, var_attrs)
             continue
         dtype = np.dtype(enc.get("dtype", var.dtype))
         fill = {"fill_value": dtype.type(np.nan)} if dtype.kind == "f" else {}
@@ -149,19 +142,13 @@ def create_file(nc: netCDF4.Dataset, ds: xr.Dataset, encoding: dict, attrs: dict
                                     shuffle=enc.get("shuffle", False),
                                     chunksizes=enc.get("chunksizes"), **fill)
         created.setncatts(var_attrs)
-        if prepare is not None:
-            prepare(name, created)
-        writes.append((created, var.values.astype(dtype, copy=False)))
+        created[...] = var.values.astype(dtype, copy=False)
     nc.setncatts(attrs)
-    for created, values in writes:
-        created[...] = values
 
 
-def _define_strings(nc: netCDF4.Dataset, name: str, var: xr.Variable,
-                    attrs: dict) -> tuple[netCDF4.Variable, np.ndarray]:
+def _create_strings(nc: netCDF4.Dataset, name: str, var: xr.Variable, attrs: dict) -> None:
     """A string variable as xarray stores it: UTF-8 bytes in a character array along a
-    ``stringN`` dimension (N the longest), marked ``_Encoding = "utf-8"``.  Returns the
-    variable and the characters to write."""
+    ``stringN`` dimension (N the longest), marked ``_Encoding = "utf-8"``."""
     encoded = np.array([str(v).encode("utf-8") for v in var.values.ravel()], dtype=bytes)
     width = max(1, encoded.dtype.itemsize)
     string_dim = f"string{width}"
@@ -171,7 +158,7 @@ def _define_strings(nc: netCDF4.Dataset, name: str, var: xr.Variable,
     created.set_auto_chartostring(False)
     created.setncatts({**attrs, "_Encoding": "utf-8"})
     chars = netCDF4.stringtochar(encoded.astype(f"S{width}"))
-    return created, chars.reshape(*var.shape, width)
+    created[...] = chars.reshape(*var.shape, width)
 
 
 def _netcdf_attribute(value):
@@ -267,20 +254,10 @@ class ResultWriter:
     (an exception, Ctrl-C) removes the temporary file: nothing that reads as complete is
     ever left behind.  Memory use is that of one piece.  Ctrl-C and SIGTERM wait while
     the file is written, finished or removed (:func:`interrupts_deferred`).
-
-    ``flush_behind``: compress and write each piece in another thread while the caller
-    goes on (the next chunk of time steps): a piece's samples go into HDF5's chunk cache
-    (float32 conversion, no compression) and a thread flushes the file (``sync``: HDF5
-    compresses the chunks with the GIL released); the next call on the writer first
-    waits for that flush.  Only whole HDF5 chunks are flushed behind: the samples past
-    the last whole chunk wait in memory for the next piece (a partly filled chunk
-    flushed early would be compressed twice), so every chunk is compressed once, as
-    written in line.  The HDF5 library is not thread-safe: while a piece is flushed, the
-    process must not use netCDF or HDF5 elsewhere (the run loop between pieces does not).
     """
 
     def __init__(self, path: str | Path, scenario, title: str = "", precision: str = "double",
-                 compression: int = 1, flush_behind: bool = False):
+                 compression: int = 1):
         self.path = check_writable(path)
         self.scenario_toml = scenario if isinstance(scenario, str) else scenario.resolved_toml()
         self.title = title
@@ -288,15 +265,9 @@ class ResultWriter:
         self.compression = compression
         netcdf_encoding(xr.Dataset(), precision, compression)  # refuse bad settings now
         self.temporary = self.path.with_name(f".{self.path.name}.tmp-{os.getpid()}")
-        self.samples = 0  # appended so far
+        self.samples = 0
         self._nc: netCDF4.Dataset | None = None
         self._streamed: list[str] = []
-        self.flush_behind = flush_behind
-        self._time_chunk = 1  # samples per HDF5 chunk along time (set by the first piece)
-        self._in_file = 0  # samples written to the file; the rest are held in _held
-        self._held: dict[str, list[np.ndarray]] = {}
-        self._flushing: threading.Thread | None = None
-        self._flush_error: BaseException | None = None
 
     def __enter__(self) -> ResultWriter:
         return self
@@ -309,82 +280,19 @@ class ResultWriter:
 
     def close(self) -> None:
         if self._nc is not None:
-            self._join_flush()
             self._nc.close()
             self._nc = None
 
     def append(self, ds: xr.Dataset) -> None:
         """Add the samples of ``ds`` (same variables as the first piece) along time."""
         with interrupts_deferred():
-            self._wait_for_flush()
             if self._nc is None:
                 self._create(ds)
             else:
                 n = ds.sizes["time"]
-                if self.flush_behind:
-                    self._write_whole_chunks({name: ds[name].values for name in self._streamed},
-                                             self.samples + n)
-                else:
-                    for name in self._streamed:
-                        self._nc.variables[name][self.samples:self.samples + n] = ds[name].values
-                    self._in_file = self.samples + n
+                for name in self._streamed:
+                    self._nc.variables[name][self.samples:self.samples + n] = ds[name].values
                 self.samples += n
-            if self.flush_behind:
-                self._start_flush()
-
-    def _write_whole_chunks(self, pieces: dict[str, np.ndarray], end: int) -> None:
-        """Write the held samples and ``pieces`` (the samples from ``_in_file`` to ``end``)
-        up to the last whole chunk boundary; hold the rest (copied) for the next piece."""
-        boundary = end // self._time_chunk * self._time_chunk
-        for name in self._streamed:
-            position = self._in_file
-            kept = []
-            for values in [*self._held.pop(name, []), pieces[name]]:
-                cut = min(max(boundary - position, 0), len(values))
-                if cut:
-                    self._nc.variables[name][position:position + cut] = values[:cut]
-                if cut < len(values):
-                    kept.append(values[cut:].copy() if values is pieces[name] else values[cut:])
-                position += len(values)
-            if kept:
-                self._held[name] = kept
-        self._in_file = max(boundary, self._in_file)
-
-    def _write_held(self) -> None:
-        """Write the samples held back (the end of the record: a last, partial chunk)."""
-        for name, held in self._held.items():
-            position = self._in_file
-            for values in held:
-                self._nc.variables[name][position:position + len(values)] = values
-                position += len(values)
-        self._held.clear()
-        self._in_file = self.samples
-
-    def _start_flush(self) -> None:
-        """Flush the file (compress and write the cached chunks) in another thread."""
-        nc = self._nc
-
-        def flush() -> None:
-            try:
-                nc.sync()
-            except BaseException as exc:  # noqa: BLE001 -- raised in the writer's thread
-                self._flush_error = exc
-
-        self._flushing = threading.Thread(target=flush, name="axlebox-result-flush",
-                                          daemon=True)
-        self._flushing.start()
-
-    def _join_flush(self) -> None:
-        if self._flushing is not None:
-            self._flushing.join()
-            self._flushing = None
-
-    def _wait_for_flush(self) -> None:
-        """Wait for the flush behind, if one runs; raise its error in this thread."""
-        self._join_flush()
-        if self._flush_error is not None:
-            error, self._flush_error = self._flush_error, None
-            raise error
 
     def _create(self, ds: xr.Dataset) -> None:
         own = {key: _netcdf_attribute(v) for key, v in ds.attrs.items() if v is not None}
@@ -397,17 +305,12 @@ class ResultWriter:
         except OSError as exc:
             raise InputError(f"output file '{self.path}': cannot be written ({exc})") from None
         self._nc.set_auto_mask(False)
+        create_file(self._nc, ds, encoding, attrs)
         self._streamed = [name for name, var in ds.variables.items() if "time" in var.dims]
-        self._time_chunk = chunk
-
-        def prepare(name: str, variable) -> None:  # a small chunk cache per variable: memory
-            if name in self._streamed:  # flat in run length (HDF5 keeps up to 64 MB of chunks
-                self._limit_chunk_cache(variable)  # per variable by default, 1.5 GB for a
-                # full result); set before the data go in (setting it reopens the HDF5
-                # dataset, which flushes: compresses what it holds)
-
-        create_file(self._nc, ds, encoding, attrs, prepare)
-        self.samples = self._in_file = ds.sizes.get("time", 0)
+        for name in self._streamed:  # a small chunk cache per variable: memory flat in run
+            self._limit_chunk_cache(self._nc.variables[name])  # length (HDF5 keeps up to
+            # 64 MB of chunks per variable by default, 1.5 GB for a full result)
+        self.samples = ds.sizes.get("time", 0)
 
     @staticmethod
     def _limit_chunk_cache(variable) -> None:
@@ -427,8 +330,6 @@ class ResultWriter:
         if self._nc is None:
             raise ValueError("ResultWriter.finish: nothing was appended")
         with interrupts_deferred():
-            self._wait_for_flush()
-            self._write_held()
             for key, value in (attrs or {}).items():
                 if value is not None:
                     self._nc.setncattr(key, _netcdf_attribute(value))

@@ -1,12 +1,7 @@
 """The result file's first piece, written with netCDF4 directly (resultfile.create_file),
 is laid out exactly as xarray's to_netcdf (netCDF4 engine) lays out the same Dataset with
 the same encoding: dimensions, variables, storage types, filters, chunks, attributes and
-stored bytes, in the same order; read back by xarray, the two are identical.  One
-exception: the time coordinate (no compression, no chunk length of its own) gets netCDF's
-default chunk length for a record variable; xarray, writing each variable as soon as it is
-defined, gets that default fitted to the records already written (create_file defines
-everything first: a definition after data flushes, i.e. compresses, in the caller's
-thread)."""
+stored bytes, in the same order; read back by xarray, the two are identical."""
 
 from __future__ import annotations
 
@@ -52,10 +47,6 @@ def test_first_piece_is_laid_out_as_xarray_would(tmp_path, precision, compressio
     assert direct["dims"] == expected["dims"]
     assert [v[0] for v in direct["variables"]] == [v[0] for v in expected["variables"]]
     for got, want in zip(direct["variables"], expected["variables"]):
-        if got[0] == "time":  # chunk length aside (index 3): see the module's docstring
-            assert got[:3] + got[4:] == want[:3] + want[4:]
-            assert isinstance(got[3], list) and isinstance(want[3], list)  # both chunked
-            continue
         assert got == want, got[0]
     assert direct["attrs"] == expected["attrs"]
     with xr.open_dataset(tmp_path / "direct.nc") as a, \
@@ -65,72 +56,3 @@ def test_first_piece_is_laid_out_as_xarray_would(tmp_path, precision, compressio
     with xr.open_dataset(tmp_path / "direct.nc") as a:
         want = ds.displacement.values.astype(np.float32 if precision == "single" else float)
         assert a.displacement.values.tobytes() == want.astype(a.displacement.dtype).tobytes()
-
-
-#: Pieces of a 200-sample record: the first (50) sets the HDF5 chunk length along time,
-#: the others straddle chunk boundaries (87, 160, 161 are not multiples of 50), one
-#: is a single sample, the last ends on no boundary (200 = 4 x 50 is one; 37 + 73 + 1 +
-#: 39 samples follow the first).
-PIECES = (50, 37, 73, 1, 39)
-
-
-def _streamed(path, ds, flush_behind, precision="single"):
-    with resultfile.ResultWriter(path, "[run]\n", "t", precision, 1,
-                                 flush_behind=flush_behind) as writer:
-        start = 0
-        for n in PIECES:
-            writer.append(ds.isel(time=slice(start, start + n)))
-            start += n
-        writer.finish()
-
-
-def _without_creation_time(layout: dict) -> dict:
-    return {**layout, "attrs": [a for a in layout["attrs"] if a[0] != "created_utc"]}
-
-
-@pytest.mark.parametrize("precision", ["single", "double"])
-def test_flushing_behind_writes_the_file_written_in_line(tmp_path, precision):
-    """The flush in another thread (whole chunks only, the rest held for the next piece)
-    gives the same file as writing each piece in line: every variable, its chunks,
-    filters, attributes and stored bytes (the created time aside)."""
-    ds = synthetic_result(duration=0.02)
-    assert ds.sizes["time"] == sum(PIECES)
-    _streamed(tmp_path / "inline.nc", ds, flush_behind=False, precision=precision)
-    _streamed(tmp_path / "behind.nc", ds, flush_behind=True, precision=precision)
-    inline = _without_creation_time(_layout(tmp_path / "inline.nc"))
-    behind = _without_creation_time(_layout(tmp_path / "behind.nc"))
-    assert behind["dims"] == inline["dims"]
-    for got, want in zip(behind["variables"], inline["variables"], strict=True):
-        assert got == want, got[0]
-    assert behind["attrs"] == inline["attrs"]
-    with netCDF4.Dataset(tmp_path / "behind.nc") as nc:
-        assert nc.variables["roller_outer_force"].chunking()[0] == PIECES[0]
-        assert nc.dimensions["time"].size == sum(PIECES)
-
-
-class _FailingSync:
-    """A netCDF4 Dataset whose flush fails (a full disk), all else passed through."""
-
-    def __init__(self, nc):
-        self._nc = nc
-
-    def sync(self):
-        raise OSError(28, "No space left on device")
-
-    def __getattr__(self, name):
-        return getattr(self._nc, name)
-
-
-def test_a_failed_flush_behind_is_raised_by_the_next_call_and_leaves_nothing(tmp_path):
-    ds = synthetic_result(duration=0.02)
-    with pytest.raises(OSError, match="No space left"):
-        with resultfile.ResultWriter(tmp_path / "out.nc", "[run]\n", flush_behind=True) \
-                as writer:
-            writer.append(ds.isel(time=slice(0, 50)))
-            writer._join_flush()
-            writer._nc = _FailingSync(writer._nc)
-            writer.append(ds.isel(time=slice(50, 100)))  # flushes behind: fails there
-            writer._join_flush()
-            assert writer._flush_error is not None  # held until the writer is called again
-            writer.finish()
-    assert list(tmp_path.iterdir()) == []

@@ -149,11 +149,9 @@ def stream_to_file(scenario: Scenario | ResolvedScenario, path: str | Path,
     under a temporary name and renamed to ``path`` with ``complete`` = 1 only at the end
     (:class:`ResultWriter`); an exception or Ctrl-C leaves nothing.  A piece holding
     non-finite values ends the run: the file is kept as ``NAME.partial.nc``, marked
-    partial, and :class:`NonFiniteResult` is raised.  Each piece is compressed and written
-    in another thread while ``produce`` goes on (``ResultWriter`` ``flush_behind``)."""
+    partial, and :class:`NonFiniteResult` is raised."""
     output = scenario.output
-    with ResultWriter(path, scenario, title, output.precision, output.compression,
-                      flush_behind=True) as writer:
+    with ResultWriter(path, scenario, title, output.precision, output.compression) as writer:
         def write_piece(piece: xr.Dataset) -> None:
             bad = non_finite_variables(piece)
             writer.append(piece)
