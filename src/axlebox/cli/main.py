@@ -94,7 +94,8 @@ QUICK_EXIT_COMMANDS = ("run",)
 #: Commands whose process hides dask from the libraries it loads (on the process's own
 #: command line): nothing they run uses dask, but xarray imports dask and dask.array for its
 #: duck-array check when it makes its first Variable, whenever dask can be imported (it is
-#: installed for the sweeps' clusters): 0.15-0.2 s of a ~4.5 s ``axlebox run``
+#: installed for the sweeps' clusters), and its reading of the file consults dask: dask's
+#: imports 0.19 s and 0.065 s of the closing summary, of a ~4.9 s ``axlebox run``
 #: (benchmarks/run_end_to_end.py).  xarray then works as without dask installed.
 NO_DASK_COMMANDS = ("run",)
 
