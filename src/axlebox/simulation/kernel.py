@@ -212,7 +212,7 @@ def _wheel_contacts(m, w, Xv, Vv, carrier, out_force):
     return beyond
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def vehicle_and_bearing_forces(m, w, X, V, carrier):
     """The vehicle's suspension, gravity and gyroscopic forces and the per-roller bearing
     forces, into ``w.vehicle_force`` (the vehicle state only)."""
@@ -225,7 +225,7 @@ def vehicle_and_bearing_forces(m, w, X, V, carrier):
                               w.vehicle_force)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rails_under_wheels(m, w, X, V):
     """The modal basis at the wheels and the rail kinematics under them (``w.rail_kin``;
     the track state only).  The car's wheels are in the track kernel's paired layout
@@ -243,7 +243,7 @@ def rails_under_wheels(m, w, X, V):
         tk.rail_at_wheels(tr, q, qd, m.wheel_rail, w.basis_sin, w.basis_cos, w.rail_kin)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def vehicle_side_forces(m, w, X, V, carrier):
     """Everything of :func:`coupled_accelerations` but the track's modal forces and the
     scaling by the masses: :func:`vehicle_and_bearing_forces`,
@@ -261,19 +261,39 @@ def coupled_accelerations(m, w, X, V, carrier, A):
     """A = M^-1 F(X, V) of the coupled system at the wheel positions in ``w.wheel_x``.
 
     ``carrier`` = integral of Omega dt [rad]. Returns the 1-based index of a wheel that
-    left its contact table (0 if none)."""
+    left its contact table (0 if none).  The body is :func:`vehicle_side_forces`, the
+    track's accelerations and the vehicle's, written out: measured, calling the parts
+    (each taking the model tuple) made the step ~6 us slower."""
     nv = m.n_vehicle
+    Xv = X[:nv]
+    Vv = V[:nv]
     q = X[nv:]
     qd = V[nv:]
+    force = w.vehicle_force
+    # sub-tuples bound once (measured ~0.7 us per step less than naming them per call)
     tr = m.track
-    beyond = vehicle_side_forces(m, w, X, V, carrier)
-    if tk.wheelsets_paired(m.wheel_rail, w.wheel_x):
+    data = m.vehicle
+    vk.vehicle_forces(data, Xv, Vv, m.spin_speed, force)
+    if m.has_bearings:
+        vk.add_bearing_forces(data, Xv, Vv, carrier, m.bearing, m.cage_offsets,
+                              w.q_outer, w.rel_disp, w.rel_vel, w.journal_force, force)
+    # the car's wheels are in the track kernel's paired layout (both wheels of a wheelset
+    # at one x): one basis row per wheelset; otherwise one per wheel (same numbers)
+    paired = tk.wheelsets_paired(m.wheel_rail, w.wheel_x)
+    if paired:
+        tk.wheelset_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
+        tk.rail_at_wheelsets(tr, q, qd, w.basis_sin, w.basis_cos, w.rail_kin)
+    else:
+        tk.wheel_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
+        tk.rail_at_wheels(tr, q, qd, m.wheel_rail, w.basis_sin, w.basis_cos, w.rail_kin)
+    beyond = _wheel_contacts(m, w, Xv, Vv, carrier, force)
+    if paired:
         tk.wheelset_track_accelerations(tr, w.track_ws, q, qd, w.basis_sin,
                                         w.wheel_loads, A[nv:])
     else:
         tk.track_accelerations(tr, w.track_ws, q, qd, m.wheel_rail, w.basis_sin,
                                w.wheel_loads, A[nv:])
-    vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
+    vk.accelerations(data, force, A[:nv])
     return beyond
 
 
@@ -447,7 +467,7 @@ SH_BEYOND, SH_FINITE, SH_PATIENCE = 0, 1, 3
 SHARED_SIZE = 4
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me):
     nv = m.n_vehicle
     if me == 0:
@@ -456,7 +476,7 @@ def _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me):
         zhai_predict_general(X[:nv], V[:nv], A[:nv], A_prev[:nv], dt, first, psi, phi)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _part_finite(m, A, me):
     nv = m.n_vehicle
     if me == 0:
@@ -464,7 +484,7 @@ def _part_finite(m, A, me):
     return _all_finite(A[:nv], nv)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _track_accelerations_from_forces(m, w, A):
     """The track's A from its modal forces in A[nv:] and the wheel loads (thread 0)."""
     qdd = A[m.n_vehicle:]

@@ -762,14 +762,14 @@ def _loads_and_scale(gen, inv_mass, start, n, basis_sin, wheel_loads, rail, colu
         g[k] *= inv_m[k]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def track_forces(tr, ws, q, qd, gen):
     """The generalized forces of the track without the wheel loads, into ``gen`` (the
     first half of :func:`wheelset_track_accelerations`; needs no wheel quantity)."""
     _track_forces(tr, ws, q, qd, gen)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def rail_accelerations(tr, qdd, basis_sin, wheel_loads, rail):
     """Rail ``rail``'s block of q'' from its generalized forces in ``qdd``: the paired
     wheelsets' loads added and the result scaled by 1/m, one pass per field."""
@@ -780,7 +780,7 @@ def rail_accelerations(tr, qdd, basis_sin, wheel_loads, rail):
     _loads_and_scale(qdd, tr.inv_mass, ot, tr.n_t, basis_sin, wheel_loads, rail, M_X)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def slab_accelerations(tr, qdd):
     """The slabs' block of q'' from their generalized forces in ``qdd`` (scaled by 1/m)."""
     _scale_by_inverse_mass(tr, qdd, tr.off_slab, qdd.shape[0])
@@ -792,11 +792,17 @@ def wheelset_track_accelerations(tr, ws, q, qd, basis_sin, wheel_loads, qdd):
     :func:`wheelset_basis`): the wheel loads are added and the result scaled by 1/m in one
     pass per field (the same additions in the same order, so the same numbers).  The
     parts (:func:`track_forces`, :func:`rail_accelerations` per rail,
-    :func:`slab_accelerations`) are independent, so a two-thread step runs them apart."""
-    track_forces(tr, ws, q, qd, qdd)
+    :func:`slab_accelerations`) are independent, so the two-thread step runs them apart;
+    here they are written out (measured: calls of the parts, each taking the track tuple,
+    cost ~1 us per step)."""
+    _track_forces(tr, ws, q, qd, qdd)
     for r in range(2):
-        rail_accelerations(tr, qdd, basis_sin, wheel_loads, r)
-    slab_accelerations(tr, qdd)
+        o, op, ov, ot, oe = rail_fields(tr, r)
+        _loads_and_scale(qdd, tr.inv_mass, o, tr.n_w, basis_sin, wheel_loads, r, F_Z)
+        _scale_by_inverse_mass(tr, qdd, op, ov)
+        _loads_and_scale(qdd, tr.inv_mass, ov, tr.n_v, basis_sin, wheel_loads, r, F_Y)
+        _loads_and_scale(qdd, tr.inv_mass, ot, tr.n_t, basis_sin, wheel_loads, r, M_X)
+    _scale_by_inverse_mass(tr, qdd, tr.off_slab, qdd.shape[0])
 
 
 @njit(cache=True)
