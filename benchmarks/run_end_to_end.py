@@ -157,13 +157,18 @@ def _package_dir(src: str | None) -> Path:
     return Path(axlebox.__file__).parent
 
 
-def _environment(src: str | None) -> dict:
-    """One thread for BLAS and numba; numba's cache per revision and kernel sources."""
+def _environment(src: str | None, threads: str | None = None) -> dict:
+    """One thread for BLAS and numba; numba's cache per revision and kernel sources;
+    ``threads``: $AXLEBOX_THREADS of the run (the two-thread step; None: unset, and with
+    NUMBA_NUM_THREADS=1 "auto" is one thread)."""
     from axlebox._numba_cache import cache_root, sources_stamp
     package = _package_dir(src)
     cache = cache_root().parent / "perf-revisions" / sources_stamp(package)
     env = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1",
                OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1", NUMBA_CACHE_DIR=str(cache))
+    env.pop("AXLEBOX_THREADS", None)
+    if threads is not None:
+        env["AXLEBOX_THREADS"] = threads
     env["PYTHONPATH"] = str(package.parent)
     return env
 
@@ -184,10 +189,14 @@ def main(argv=None) -> int:
     parser.add_argument("--after", default=None, help="src directory of the new revision "
                         "(default: the installed package)")
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--threads", choices=("1", "2", "auto"), default=None,
+                        help="AXLEBOX_THREADS of the new revision's runs (default: unset, "
+                             "which with numba on one thread is one thread)")
     args = parser.parse_args(argv)
     work = Path(tempfile.mkdtemp(prefix="axlebox-e2e-"))
     revisions = {"before": args.before, "after": args.after}
-    envs = {name: _environment(src) for name, src in revisions.items()}
+    envs = {"before": _environment(args.before),
+            "after": _environment(args.after, args.threads)}
     out = str(work / "default.nc")
     for name, env in envs.items():  # warm numba's cache (compiles on a first run)
         _wall([sys.executable, "-c", RUN, out], env, work)

@@ -179,13 +179,19 @@ def test_fixed_choices_run_one_way_only():
 
 def test_thread_option_values(monkeypatch):
     monkeypatch.delenv("AXLEBOX_THREADS", raising=False)
+    monkeypatch.setattr("os.sched_getaffinity", lambda pid: {0, 1})  # two usable cores
     assert resolve_threads(1) == 1
     assert resolve_threads("2") == 2
     monkeypatch.setenv("NUMBA_NUM_THREADS", "1")  # a sweep's worker process
-    assert resolve_threads("auto") == 1
-    assert resolve_threads(None) == 1
+    assert resolve_threads(None) == 1  # the default there
+    assert resolve_threads("auto") == "auto"  # asked for by name
+    monkeypatch.setenv("AXLEBOX_THREADS", "auto")
+    assert resolve_threads(None) == "auto"
     monkeypatch.setenv("AXLEBOX_THREADS", "3")
     with pytest.raises(InputError, match=r"AXLEBOX_THREADS = '3': allowed 1, 2 or auto"):
         resolve_threads(None)
     with pytest.raises(InputError, match="threads = 'many'"):
         resolve_threads("many")
+    monkeypatch.setattr("os.sched_getaffinity", lambda pid: {0})  # one usable core
+    monkeypatch.delenv("NUMBA_NUM_THREADS")
+    assert resolve_threads("auto") == 1 and resolve_threads(2) == 2

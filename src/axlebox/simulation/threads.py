@@ -9,8 +9,9 @@ core to the scheduler and the pair can be slower than one thread, so ``"auto"`` 
 it times chunks of steps both ways at the start and now and then, and keeps the faster.
 
 ``threads``: 1, 2 or ``"auto"`` (the default; also the environment variable
-``AXLEBOX_THREADS``).  ``"auto"`` is one thread where only one core is usable or
-``NUMBA_NUM_THREADS=1`` (the sweeps' worker processes, one per core, set it).
+``AXLEBOX_THREADS``).  ``"auto"`` is one thread where only one core is usable, and the
+default is one thread under ``NUMBA_NUM_THREADS=1`` (the sweeps' worker processes, one
+per core, set it; their cases also ask for one thread by name).
 """
 
 from __future__ import annotations
@@ -36,8 +37,13 @@ PROBE_STEPS = 250
 
 
 def resolve_threads(threads: int | str | None = None) -> int | str:
-    """1, 2 or "auto" from an option (None: $AXLEBOX_THREADS, else "auto")."""
-    value = os.environ.get(THREADS_ENV, "auto") if threads is None else threads
+    """1, 2 or "auto" from an option (None: $AXLEBOX_THREADS, else the default "auto").
+
+    "auto" is 1 where fewer than two cores are usable; the default is also 1 in a
+    process with NUMBA_NUM_THREADS=1 (a sweep's worker, one per core), where "auto" asked
+    for by name stays "auto"."""
+    named = os.environ.get(THREADS_ENV) if threads is None else threads
+    value = "auto" if named is None else named
     text = str(value).strip().lower()
     if text not in THREAD_CHOICES:
         source = THREADS_ENV if threads is None else "threads"
@@ -45,7 +51,8 @@ def resolve_threads(threads: int | str | None = None) -> int | str:
     if text == "auto":
         usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
             os.cpu_count() or 1)
-        if usable < 2 or os.environ.get("NUMBA_NUM_THREADS", "").strip() == "1":
+        single = os.environ.get("NUMBA_NUM_THREADS", "").strip() == "1"
+        if usable < 2 or (named is None and single):
             return 1
         return "auto"
     return int(text)
