@@ -202,9 +202,9 @@ def run(args) -> int:
     _close(progress)
     computed = time.monotonic() - started
     with interrupts_deferred():  # Ctrl-C/SIGTERM wait for the read (never inside xarray's
-        samples, headline = _headline(output)  # file lock), not for the printing
+        samples, stepped, headline = _headline(output)  # file lock), not for the printing
     print(f"wrote {output}: {samples} samples over {total:g} s simulated, "
-          f"computed in {computed:.1f} s")
+          f"computed in {computed:.1f} s{stepped}")
     for line in headline:
         print(line)
     return 0
@@ -214,15 +214,19 @@ def run(args) -> int:
 _HEADLINE_BLOCK = 20_000
 
 
-def _headline(output: Path) -> tuple[int, list[str]]:
-    """The number of samples and the lines of headline numbers of the run and what to do
-    next, read from the file in blocks (memory bounded for any run length)."""
+def _headline(output: Path) -> tuple[int, str, list[str]]:
+    """The number of samples, how the run stepped (" on 2 threads"; "" if the file does
+    not say) and the lines of headline numbers of the run and what to do next, read from
+    the file in blocks (memory bounded for any run length)."""
     from axlebox.analysis.spectra import dominant_frequency, sampling_rate
     from axlebox.analysis.summary import MIN_DOMINANT_FREQUENCY, STANDARD_GRAVITY
 
     lines = []
     with read_result(output) as ds:
         n = ds.sizes["time"]
+        threads = str(ds.attrs.get("stepping_threads", ""))
+        stepped = {"1": " on 1 thread", "2": " on 2 threads",
+                   "1 and 2": " on 1 and 2 threads (auto)"}.get(threads, "")
         if "roller_outer_force" in ds:
             roller = max(float(ds.roller_outer_force.isel(time=slice(i, i + _HEADLINE_BLOCK))
                                .max()) for i in range(0, n, _HEADLINE_BLOCK))
@@ -239,7 +243,7 @@ def _headline(output: Path) -> tuple[int, list[str]]:
         kind = "polar" if "roller_outer_force" in ds else "time"
     lines.append(f"next: axlebox summary {output}   |   axlebox plot {output} --kind {kind} "
                  f"-o {kind}.png")
-    return n, lines
+    return n, stepped, lines
 
 
 def _interrupted(progress, total: float, output: Path) -> int:

@@ -451,8 +451,9 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
 # A, the modal basis, the track workspace), thread 1 the vehicle (its DOFs, bearings,
 # contacts).  What crosses between the cores per step is small: the rail kinematics under
 # the wheels and the wheel positions (0 -> 1), the wheel loads on the rails (1 -> 0).
-# (Measured on the 2-core machine: a split that passed the track state itself across,
-# 47 kB per step, spent ~15 us per step in cache-to-cache transfers.)  A step n -> n + 1:
+# (Measured on the 2-core machine: reading 47 kB that the other core has just written
+# takes 14.8 us against 1.0 us from the own cache, and a split by coordinate ranges, which
+# passed the rails' state across every step, was no faster than one thread.)  A step:
 #   thread 0: predictor on the track, the window shift if due, basis and rail kinematics
 #             at the wheels | K | the track's modal forces | L | the wheel loads and 1/m;
 #   thread 1: predictor on the vehicle, vehicle and bearing forces | K | the contacts
