@@ -73,9 +73,14 @@ def _track_half(m, w, X, V, A, n):
 
 @njit(cache=True)
 def _vehicle_half(m, w, X, V, n):
-    """Thread 1's half: vehicle, bearing and contact forces with the rails under the wheels."""
+    """What the two threads do between their barriers apart from the track's forces:
+    vehicle and bearing forces, the rails under the wheels (thread 0, before K), the
+    contacts (thread 1, after K)."""
+    nv = m.n_vehicle
     for _ in range(n):
-        ck.vehicle_side_forces(m, w, X, V, 0.3)
+        ck.vehicle_and_bearing_forces(m, w, X, V, 0.3)
+        ck.rails_under_wheels(m, w, X, V)
+        ck._wheel_contacts(m, w, X[:nv], V[:nv], 0.3, w.vehicle_force)
 
 
 @njit(cache=True)
@@ -197,9 +202,9 @@ def measure(calls: int = 2000, rounds: int = 7, pairs: bool = True) -> dict:
     if pairs:
         res["full step, two threads"] = _best_us(_pair_step, (m, w, Xs, Vs, As, Aps, cs, out,
                                                              idx), calls, rounds)
-        res["  thread 0: track forces"] = _best_us(_track_half, (m, w, X, V, A.copy()),
+        res["  track modal forces"] = _best_us(_track_half, (m, w, X, V, A.copy()),
                                                    calls, rounds)
-        res["  thread 1: vehicle side"] = _best_us(_vehicle_half, (m, w, X, V), calls,
+        res["  the rest: vehicle side"] = _best_us(_vehicle_half, (m, w, X, V), calls,
                                                    rounds)
     res["vehicle forces"] = _best_us(_vehicle, (m, w, X, V), calls, rounds)
     res["bearings (8)"] = _best_us(_bearings, (m, w, X, V), calls, rounds)

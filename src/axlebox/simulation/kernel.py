@@ -243,27 +243,15 @@ def rails_under_wheels(m, w, X, V):
         tk.rail_at_wheels(tr, q, qd, m.wheel_rail, w.basis_sin, w.basis_cos, w.rail_kin)
 
 
-@njit(cache=True, inline="always")
-def vehicle_side_forces(m, w, X, V, carrier):
-    """Everything of :func:`coupled_accelerations` but the track's modal forces and the
-    scaling by the masses: :func:`vehicle_and_bearing_forces`,
-    :func:`rails_under_wheels`, and the wheel-rail contacts (forces on the wheelsets;
-    their reactions on the rails into ``w.wheel_loads``).  Writes no part of A.  Returns
-    the 1-based index of a wheel beyond its contact table, or 0."""
-    nv = m.n_vehicle
-    vehicle_and_bearing_forces(m, w, X, V, carrier)
-    rails_under_wheels(m, w, X, V)
-    return _wheel_contacts(m, w, X[:nv], V[:nv], carrier, w.vehicle_force)
-
-
 @njit(cache=True)
 def coupled_accelerations(m, w, X, V, carrier, A):
     """A = M^-1 F(X, V) of the coupled system at the wheel positions in ``w.wheel_x``.
 
     ``carrier`` = integral of Omega dt [rad]. Returns the 1-based index of a wheel that
-    left its contact table (0 if none).  The body is :func:`vehicle_side_forces`, the
-    track's accelerations and the vehicle's, written out: measured, calling the parts
-    (each taking the model tuple) made the step ~6 us slower."""
+    left its contact table (0 if none).  The body is :func:`vehicle_and_bearing_forces`,
+    :func:`rails_under_wheels`, the contacts, the track's accelerations and the vehicle's,
+    written out: measured, calling the parts (each taking the model tuple) made the step
+    ~6 us slower."""
     nv = m.n_vehicle
     Xv = X[:nv]
     Vv = V[:nv]
