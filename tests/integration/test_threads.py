@@ -74,13 +74,13 @@ def _advance_from(model, threads, spoil, n_steps=200, stride=10):
     return status, st.clock.copy()
 
 
-@pytest.mark.parametrize("part", ["left rail (thread 0)", "right rail (thread 1)",
+@pytest.mark.parametrize("part", ["left rail (thread 0)", "right rail (thread 0)",
                                   "vehicle (thread 1)"])
 def test_a_state_that_blows_up_stops_both_ways_at_the_same_step(part):
     model = assemble(_scenario(duration=0.01))
     nv, tr = model.arrays.n_vehicle, model.arrays.track
     index = {"left rail (thread 0)": nv + tr.off_rail[0] + 5,
-             "right rail (thread 1)": nv + tr.off_rail[1] + 5, "vehicle (thread 1)": 0}[part]
+             "right rail (thread 0)": nv + tr.off_rail[1] + 5, "vehicle (thread 1)": 0}[part]
 
     def spoil(X):
         X[index] = np.nan
