@@ -505,8 +505,8 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     step_count = clock[T_STEP]
     carrier = clock[T_CARRIER]
     origin = clock[T_WINDOW_ORIGIN]
-    row = out_index[0]
-    capacity = out.time.shape[0]
+    row = np.empty(1, dtype=np.int64)  # this thread's next output row (once per call)
+    row[0] = out_index[0]
     if me == 0:
         tk.begin_stepping(tr, w.track_ws, dt)  # loss-factor pads advance once per step
         w.track_origin[0] = origin
@@ -564,12 +564,12 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                 if me == 0:
                     clock[T_STATUS_T] = time
                 return STATUS_NOT_FINITE
-            if time >= record_from - 0.5 * dt and row < capacity:  # as is_recorded
+            if is_recorded(step, time, stride, record_from, dt, row, out.time.shape[0]):
                 if me == 0:
-                    record_track(m, w, X, out, row)
+                    record_track(m, w, X, out, row[0])
                 else:
-                    record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row)
-                row += 1
+                    record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row[0])
+                row[0] += 1
     if me == 0:
-        out_index[0] = row
+        out_index[0] = row[0]
     return STATUS_OK

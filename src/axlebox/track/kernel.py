@@ -689,7 +689,7 @@ def _add_wheel_loads(tr, wheel_rail, basis_sin, wheel_loads, gen):
 
 
 @njit(cache=True)
-def _track_forces(tr, ws, q, qd, gen):
+def track_forces(tr, ws, q, qd, gen):
     """Generalized forces of the track without the wheel loads: internal, pads, slabs,
     absorbing ends (fills ``ws.pad_force``)."""
     _internal_forces(tr, q, qd, gen)
@@ -726,7 +726,7 @@ def track_accelerations(tr, ws, q, qd, wheel_rail, basis_sin, wheel_loads, qdd):
     (track frame, z down) and its moment about the rail's shear centre.  Also fills
     ``ws.pad_force``.
     """
-    _track_forces(tr, ws, q, qd, qdd)
+    track_forces(tr, ws, q, qd, qdd)
     _add_wheel_loads(tr, wheel_rail, basis_sin, wheel_loads, qdd)
     _scale_by_inverse_mass(tr, qdd, 0, qdd.shape[0])
 
@@ -763,13 +763,6 @@ def _loads_and_scale(gen, inv_mass, start, n, basis_sin, wheel_loads, rail, colu
 
 
 @njit(cache=True, inline="always")
-def track_forces(tr, ws, q, qd, gen):
-    """The generalized forces of the track without the wheel loads, into ``gen`` (the
-    first half of :func:`wheelset_track_accelerations`; needs no wheel quantity)."""
-    _track_forces(tr, ws, q, qd, gen)
-
-
-@njit(cache=True, inline="always")
 def rail_accelerations(tr, qdd, basis_sin, wheel_loads, rail):
     """Rail ``rail``'s block of q'' from its generalized forces in ``qdd``: the paired
     wheelsets' loads added and the result scaled by 1/m, one pass per field."""
@@ -795,7 +788,7 @@ def wheelset_track_accelerations(tr, ws, q, qd, basis_sin, wheel_loads, qdd):
     :func:`slab_accelerations`) are independent, so the two-thread step runs them apart;
     here they are written out (measured: calls of the parts, each taking the track tuple,
     cost ~1 us per step)."""
-    _track_forces(tr, ws, q, qd, qdd)
+    track_forces(tr, ws, q, qd, qdd)
     for r in range(2):
         o, op, ov, ot, oe = rail_fields(tr, r)
         _loads_and_scale(qdd, tr.inv_mass, o, tr.n_w, basis_sin, wheel_loads, r, F_Z)
