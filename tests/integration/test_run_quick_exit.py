@@ -63,10 +63,12 @@ sys.exit(main())
 """
 
 
-def test_a_run_process_never_loads_dask_and_other_commands_still_can(tmp_path):
-    """cli.main.NO_DASK_COMMANDS: ``axlebox run`` hides dask (xarray would import
-    dask.array at its first Variable, ~0.15 s); ``axlebox summary`` is not among them, and
-    there the same probe finds dask loaded by xarray (so the probe can see it)."""
+def test_run_summary_and_plot_processes_never_load_dask_and_in_process_calls_still_can(
+        tmp_path):
+    """cli.main.NO_DASK_COMMANDS: ``axlebox run``, ``summary`` and ``plot`` hide dask
+    (xarray would import dask.array at its first Variable, ~0.15 s); ``summary`` called
+    with its arguments given (as scripts and tests call ``main``) does not, and there the
+    same probe finds dask loaded by xarray (so the probe can see it)."""
     run = subprocess.run([sys.executable, "-c", LOADED_PROGRAM, "run", "-q", "--duration",
                           "0.002", "-o", "out.nc"], cwd=tmp_path, capture_output=True,
                          text=True, timeout=900)
@@ -74,7 +76,14 @@ def test_a_run_process_never_loads_dask_and_other_commands_still_can(tmp_path):
     assert run.stdout.splitlines()[-1] == "xarray loaded: True | dask modules loaded: 0"
     with read_result(tmp_path / "out.nc") as ds:
         assert ds.sizes["time"] == 21
-    summary = subprocess.run([sys.executable, "-c", LOADED_PROGRAM, "summary", "out.nc"],
+    for command in (["summary", "out.nc"], ["plot", "out.nc", "--kind", "polar", "-o", "out.png"]):
+        proc = subprocess.run([sys.executable, "-c", LOADED_PROGRAM, *command], cwd=tmp_path,
+                              capture_output=True, text=True, timeout=900)
+        assert proc.returncode == 0, proc.stderr
+        assert proc.stdout.splitlines()[-1] == "xarray loaded: True | dask modules loaded: 0"
+    assert (tmp_path / "out.png").stat().st_size > 10_000
+    in_process = LOADED_PROGRAM.replace("sys.exit(main())", "sys.exit(main(sys.argv[1:]))")
+    summary = subprocess.run([sys.executable, "-c", in_process, "summary", "out.nc"],
                              cwd=tmp_path, capture_output=True, text=True, timeout=900)
     assert summary.returncode == 0, summary.stderr
     assert summary.stdout.splitlines()[-1].startswith("xarray loaded: True | dask modules")

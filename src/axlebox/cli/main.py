@@ -88,16 +88,18 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 #: Commands whose process ends without the interpreter's teardown once they are done
 #: (their files are closed and renamed by then): freeing the ~2000 modules that numba,
 #: scipy, pandas, xarray and dask bring cost 0.3-1 s of a ~5 s ``axlebox run``
-#: (benchmarks/run_end_to_end.py).
-QUICK_EXIT_COMMANDS = ("run",)
+#: (benchmarks/run_end_to_end.py); ``summary`` and ``plot`` likewise once they have printed
+#: or saved what they make.
+QUICK_EXIT_COMMANDS = ("run", "summary", "plot")
 
 #: Commands whose process hides dask from the libraries it loads (on the process's own
 #: command line): nothing they run uses dask, but xarray imports dask and dask.array for its
 #: duck-array check when it makes its first Variable, whenever dask can be imported (it is
 #: installed for the sweeps' clusters), and its reading of the file consults dask: dask's
 #: imports 0.19 s and 0.065 s of the closing summary, of a ~4.9 s ``axlebox run``
-#: (benchmarks/run_end_to_end.py).  xarray then works as without dask installed.
-NO_DASK_COMMANDS = ("run",)
+#: (benchmarks/run_end_to_end.py); of ``axlebox summary`` of the default's file, 1.3-1.9 s,
+#: dask.array is 0.13 s.  xarray then works as without dask installed.
+NO_DASK_COMMANDS = ("run", "summary", "plot")
 
 
 def main(argv: list[str] | None = None) -> int:
