@@ -443,11 +443,17 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
 # takes 14.8 us against 1.0 us from the own cache, and a split by coordinate ranges, which
 # passed the rails' state across every step, was no faster than one thread.)  A step:
 #   thread 0: predictor on the track, the window shift if due, basis and rail kinematics
-#             at the wheels | K | the track's modal forces | L | the wheel loads and 1/m;
-#   thread 1: predictor on the vehicle, vehicle and bearing forces | K | the contacts
-#             | L | the vehicle's M^-1 F;
-# with barriers K and L; at output steps both check their part is finite, meet, and
-# record their part of the row.  Every number is computed by the same functions in the
+#             at the wheels, K> | the track's modal forces | >L the wheel loads and 1/m;
+#   thread 1: predictor on the vehicle, vehicle and bearing forces | >K the contacts, L>
+#             | the vehicle's M^-1 F;
+# with one-way barriers: thread 0 publishes K (the rails under the wheels) and goes on,
+# thread 1 waits for it; thread 1 publishes L (the wheel loads) and goes on into its next
+# step, thread 0 waits for it.  Neither overwrites what the other still reads: thread 0
+# writes the next rails only after L, which thread 1 passes once its contacts have read
+# them, and thread 1 writes the next loads only after the next K.  (Measured: thread 0,
+# which carries most of the step, no longer waits for the vehicle's forces at K; 0.97 of
+# the two-way barriers' step time, same process, alternating.)  At output steps both
+# check their part is finite, meet (both ways), and record their part of the row.  Every number is computed by the same functions in the
 # same order as in :func:`advance` (the parts are independent), so the results are the
 # same to the last bit.
 # slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), part finite
@@ -534,16 +540,20 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
             rails_under_wheels(m, w, X, V)
         else:
             vehicle_and_bearing_forces(m, w, X, V, carrier)
-        count += 1  # K: the rails under the wheels are known
-        if not sync.meet(flags, me, count, patience):
+        count += 1  # K (0 -> 1): the rails under the wheels are known
+        if me == 0:
+            sync.publish(flags, me, count)  # the track's forces do not wait for the wheels
+        elif not sync.wait_for_partner(flags, me, count, patience):
             return STATUS_PARTNER_LOST
         if me == 0:
             tk.track_forces(tr, w.track_ws, X[nv:], V[nv:], A[nv:])
         else:
             shared[SH_BEYOND] = _wheel_contacts(m, w, X[:nv], V[:nv], carrier,
                                                 w.vehicle_force)
-        count += 1  # L: the wheel loads are known
-        if not sync.meet(flags, me, count, patience):
+        count += 1  # L (1 -> 0): the wheel loads are known
+        if me == 1:
+            sync.publish(flags, me, count)  # the vehicle's next step needs nothing of the track's
+        elif not sync.wait_for_partner(flags, me, count, patience):
             return STATUS_PARTNER_LOST
         beyond = shared[SH_BEYOND]
         if beyond > 0:

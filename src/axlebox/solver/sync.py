@@ -10,7 +10,9 @@ after ``patience`` yields (:data:`PATIENCE`: several seconds) it gives up, so a 
 that died can never hang the caller.
 
 The counters are read with acquire and written with release ordering (LLVM atomics): what
-one thread wrote before reaching a barrier is visible to the other after it passes.
+one thread wrote before reaching a barrier is visible to the other after it passes.  A
+barrier can also be one-way (:func:`publish` on one side, :func:`wait_for_partner` on the
+other) where only one thread needs what the other wrote.
 """
 
 from __future__ import annotations
@@ -87,12 +89,18 @@ def sched_yield(typingctx):
     return sig, codegen
 
 
-@njit(cache=True, nogil=True)
-def meet(flags, me, count, patience):
-    """Barrier number ``count`` (1, 2, ... in the order both threads reach them) for thread
-    ``me`` (0 or 1): publish it and wait for the other thread.  Returns False if the other
-    thread did not arrive within ``patience`` yields."""
+@njit(cache=True, nogil=True, inline="always")
+def publish(flags, me, count):
+    """Thread ``me`` has reached barrier number ``count``: what it wrote before is visible to
+    the other thread once that one sees the count (release)."""
     atomic_store_release(flags, me * LINE, count)
+
+
+@njit(cache=True, nogil=True)
+def wait_for_partner(flags, me, count, patience):
+    """Thread ``me`` waits until the other thread has reached barrier ``count`` (acquire:
+    what that one wrote before is then visible here).  Returns False if it did not within
+    ``patience`` yields."""
     other = (1 - me) * LINE
     spins = 0
     while atomic_load_acquire(flags, other) < count:
@@ -104,3 +112,14 @@ def meet(flags, me, count, patience):
             if spins > SPINS_BEFORE_YIELD + patience:
                 return False
     return True
+
+
+@njit(cache=True, nogil=True)
+def meet(flags, me, count, patience):
+    """Barrier number ``count`` (1, 2, ... in the order both threads reach them) for thread
+    ``me`` (0 or 1): publish it and wait for the other thread.  Returns False if the other
+    thread did not arrive within ``patience`` yields.  Where only one thread needs what the
+    other wrote, :func:`publish` on one side and :func:`wait_for_partner` on the other make
+    a one-way barrier: the publishing thread goes on at once."""
+    publish(flags, me, count)
+    return wait_for_partner(flags, me, count, patience)
