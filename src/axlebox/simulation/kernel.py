@@ -453,13 +453,44 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
 # them, and thread 1 writes the next loads only after the next K.  (Measured: thread 0,
 # which carries most of the step, no longer waits for the vehicle's forces at K; 0.97 of
 # the two-way barriers' step time, same process, alternating.)  At output steps both
-# check their part is finite, meet (both ways), and record their part of the row.  Every number is computed by the same functions in the
+# check their part is finite and meet (both ways); thread 1, early there, writes its part
+# of the row before the meet, thread 0 after it.  Every number is computed by the same functions in the
 # same order as in :func:`advance` (the parts are independent), so the results are the
 # same to the last bit.
 # slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), part finite
 # (one per thread), the barrier's patience (sync.meet; set by the caller)
 SH_BEYOND, SH_FINITE, SH_PATIENCE = 0, 1, 3
 SHARED_SIZE = 4
+# A shared array of SHARED_SIZE + 2 N_PHASES slots also collects, per thread, the cycles
+# (sync.cycle_counter) spent in each phase of the step (thread me's phase k in slot
+# SHARED_SIZE + me N_PHASES + k; benchmarks/two_threads.py --phases), in this order:
+PHASES = ("predictor", "wheel positions, window shift",
+          "rails under the wheels | vehicle and bearings", "waiting at K",
+          "track modal forces | contacts", "waiting at L",
+          "wheel loads and 1/m | vehicle M^-1 F", "output steps: check, meet, record")
+N_PHASES = len(PHASES)
+
+
+@njit(cache=True, inline="always")
+def _timed(shared):
+    return shared.shape[0] >= SHARED_SIZE + 2 * N_PHASES
+
+
+@njit(cache=True, inline="always")
+def _mark(shared):
+    """The cycle counter if the shared array has the phase slots, else 0 (no clock read)."""
+    return sync.cycle_counter() if _timed(shared) else 0
+
+
+@njit(cache=True, inline="always")
+def _lap(shared, me, phase, since):
+    """Add the cycles since ``since`` to thread ``me``'s ``phase`` if the shared array has
+    the phase slots; returns the new mark (0 without them: no clock read)."""
+    if not _timed(shared):
+        return since
+    now = sync.cycle_counter()
+    shared[SHARED_SIZE + me * N_PHASES + phase] += now - since
+    return now
 
 
 @njit(cache=True, inline="always")
@@ -500,7 +531,8 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     """:func:`advance` on two threads: call it with ``me`` = 0 and 1 at the same time from
     two threads, with the same arguments otherwise (``flags`` from
     :func:`axlebox.solver.sync.new_flags`, ``shared`` an int64 array of SHARED_SIZE with
-    the barrier's patience in slot SH_PATIENCE); see the comment above for who does what.
+    the barrier's patience in slot SH_PATIENCE, or of SHARED_SIZE + 2 N_PHASES to collect
+    each thread's cycles per phase); see the comment above for who does what.
     Thread 0's return value is the status (STATUS_PARTNER_LOST if the other thread
     stopped meeting); the state is complete once both have returned.  Requires
     :func:`pair_possible`."""
@@ -519,8 +551,10 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     count = 1  # the clock is read by both before either writes it
     if not sync.meet(flags, me, count, patience):
         return STATUS_PARTNER_LOST
+    mark = _mark(shared)
     for _ in range(n_steps):
         _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me)
+        mark = _lap(shared, me, 0, mark)
         first = False
         step_count += 1.0
         step = int(step_count)
@@ -537,24 +571,29 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                                          V[nv:], A_prev[nv:], w.track_ws)
                 clock[T_WINDOW_ORIGIN] = origin
                 w.track_origin[0] = origin
+            mark = _lap(shared, me, 1, mark)
             rails_under_wheels(m, w, X, V)
         else:
             vehicle_and_bearing_forces(m, w, X, V, carrier)
+        mark = _lap(shared, me, 2, mark)
         count += 1  # K (0 -> 1): the rails under the wheels are known
         if me == 0:
             sync.publish(flags, me, count)  # the track's forces do not wait for the wheels
         elif not sync.wait_for_partner(flags, me, count, patience):
             return STATUS_PARTNER_LOST
+        mark = _lap(shared, me, 3, mark)
         if me == 0:
             tk.track_forces(tr, w.track_ws, X[nv:], V[nv:], A[nv:])
         else:
             shared[SH_BEYOND] = _wheel_contacts(m, w, X[:nv], V[:nv], carrier,
                                                 w.vehicle_force)
+        mark = _lap(shared, me, 4, mark)
         count += 1  # L (1 -> 0): the wheel loads are known
         if me == 1:
             sync.publish(flags, me, count)  # the vehicle's next step needs nothing of the track's
         elif not sync.wait_for_partner(flags, me, count, patience):
             return STATUS_PARTNER_LOST
+        mark = _lap(shared, me, 5, mark)
         beyond = shared[SH_BEYOND]
         if beyond > 0:
             if me == 0:
@@ -565,8 +604,16 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
             _track_accelerations_from_forces(m, w, A)
         else:
             vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
+        mark = _lap(shared, me, 6, mark)
         if step % stride == 0:
-            shared[SH_FINITE + me] = 1 if _part_finite(m, A, me) else 0
+            finite = _part_finite(m, A, me)
+            shared[SH_FINITE + me] = 1 if finite else 0
+            recorded = is_recorded(step, time, stride, record_from, dt, row, out.time.shape[0])
+            if me == 1 and finite and recorded:
+                # thread 1 is early here (it waits for the track's forces): it writes its
+                # part of the row before the meet; the row counts only once both parts
+                # are known finite (else the run stops and the row is not one of its rows)
+                record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row[0])
             count += 1
             if not sync.meet(flags, me, count, patience):
                 return STATUS_PARTNER_LOST
@@ -574,12 +621,11 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                 if me == 0:
                     clock[T_STATUS_T] = time
                 return STATUS_NOT_FINITE
-            if is_recorded(step, time, stride, record_from, dt, row, out.time.shape[0]):
+            if recorded:
                 if me == 0:
                     record_track(m, w, X, out, row[0])
-                else:
-                    record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row[0])
                 row[0] += 1
+            mark = _lap(shared, me, 7, mark)
     if me == 0:
         out_index[0] = row[0]
     return STATUS_OK

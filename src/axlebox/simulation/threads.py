@@ -58,12 +58,15 @@ def resolve_threads(threads: int | str | None = None) -> int | str:
     return int(text)
 
 
-def advance_two_threads(args: tuple, patience: int = sync.PATIENCE) -> int:
+def advance_two_threads(args: tuple, patience: int = sync.PATIENCE,
+                        phase_cycles: np.ndarray | None = None) -> int:
     """Run :func:`ck.advance_pair` with ``args`` (everything after ``me``, before the
     barrier arrays) on this thread (me = 0) and a partner thread (me = 1); returns the
-    status once both are done."""
+    status once both are done.  ``phase_cycles`` (int64, shape (2, ck.N_PHASES)), if
+    given, has each thread's cycle counts per phase of the step (ck.PHASES) added."""
     flags = sync.new_flags()
-    shared = np.zeros(ck.SHARED_SIZE, dtype=np.int64)
+    timed = phase_cycles is not None
+    shared = np.zeros(ck.SHARED_SIZE + (2 * ck.N_PHASES if timed else 0), dtype=np.int64)
     shared[ck.SH_PATIENCE] = patience
     partner = threading.Thread(target=ck.advance_pair, args=(1, *args, flags, shared),
                                name="axlebox-step-partner", daemon=True)
@@ -75,6 +78,8 @@ def advance_two_threads(args: tuple, patience: int = sync.PATIENCE) -> int:
         raise
     finally:
         partner.join()
+        if timed:
+            phase_cycles += shared[ck.SHARED_SIZE:].reshape(2, ck.N_PHASES)
     return status
 
 

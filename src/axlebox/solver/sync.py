@@ -78,6 +78,35 @@ def cpu_pause(typingctx):
 
 
 @intrinsic
+def cycle_counter(typingctx):
+    """The CPU's time-stamp counter (``llvm.readcyclecounter``, x86 ``rdtsc``): a cheap
+    clock for timing the phases of a compiled loop (see :func:`cycles_per_second`)."""
+    sig = types.int64()
+
+    def codegen(context, builder, sig, args):
+        fnty = ir.FunctionType(ir.IntType(64), [])
+        return builder.call(cgutils.get_or_insert_function(builder.module, fnty,
+                                                           "llvm.readcyclecounter"), [])
+    return sig, codegen
+
+
+@njit(cache=True)
+def _read_cycle_counter():
+    return cycle_counter()
+
+
+def cycles_per_second(seconds: float = 0.05) -> float:
+    """Rate of :func:`cycle_counter` [1/s], measured against ``time.perf_counter``."""
+    import time
+
+    _read_cycle_counter()
+    t0, c0 = time.perf_counter(), _read_cycle_counter()
+    time.sleep(seconds)
+    t1, c1 = time.perf_counter(), _read_cycle_counter()
+    return (c1 - c0) / (t1 - t0)
+
+
+@intrinsic
 def sched_yield(typingctx):
     """POSIX sched_yield(): give the core to another runnable thread."""
     sig = types.int32()
