@@ -63,6 +63,31 @@ def test_the_moving_window_shifts_alike_on_two_threads():
         assert np.array_equal(getattr(states[0], name), getattr(states[1], name)), name
 
 
+def test_the_phase_counters_time_the_step_and_change_nothing():
+    # kernel.PHASES: with the counters on, each thread's cycles per phase; thread 0 never
+    # runs the vehicle's phases and thread 1 never the window's, both do work every step,
+    # and the state is the one of a run without counters, to the last bit
+    model = assemble(_scenario(duration=0.1))
+    states, cycles = [], np.zeros((2, ck.N_PHASES), dtype=np.int64)
+    for counted in (False, True):
+        st, w, _ = initial_state(model)
+        out = allocate_outputs(model, 31)
+        args = (model.arrays, w, st.X, st.V, st.A, st.A_prev, st.clock, 1e-5, 0.5, 0.5,
+                300, 10, 0.0, out, np.zeros(1, dtype=np.int64))
+        status = advance_two_threads(args, phase_cycles=cycles if counted else None)
+        assert status == ck.STATUS_OK
+        states.append((st, out))
+    for name in ("X", "V", "A", "A_prev", "clock"):
+        assert np.array_equal(getattr(states[0][0], name), getattr(states[1][0], name)), name
+    assert np.array_equal(states[0][1].q_outer, states[1][1].q_outer)  # rows written alike
+    assert np.array_equal(states[0][1].rail_kin, states[1][1].rail_kin)
+    assert (cycles >= 0).all()
+    work = [ck.PHASES.index(p) for p in ("predictor", "track modal forces | contacts",
+                                         "rails under the wheels | vehicle and bearings")]
+    assert (cycles[:, work] > 0).all()
+    assert cycles[1, ck.PHASES.index("wheel positions, window shift")] == 0
+
+
 def _advance_from(model, threads, spoil, n_steps=200, stride=10):
     """Status and clock after ``n_steps`` from the equilibrium with ``spoil(X)`` applied."""
     st, w, _ = initial_state(model)
