@@ -65,7 +65,8 @@ def _pair_step(m, w, X, V, A, A_prev, clock, out, out_index, n):
 
 @njit(cache=True)
 def _track_half(m, w, X, V, A, n):
-    """Thread 0's half of the two-thread step: the track's modal forces."""
+    """The track's modal forces of both rails and the slabs (split by rail over the two
+    threads of the two-thread step; its phases: ``two_threads.py --phases``)."""
     nv = m.n_vehicle
     for _ in range(n):
         tk.track_forces(m.track, w.track_ws, X[nv:], V[nv:], A[nv:])
@@ -73,13 +74,13 @@ def _track_half(m, w, X, V, A, n):
 
 @njit(cache=True)
 def _vehicle_half(m, w, X, V, n):
-    """What the two threads do between their barriers apart from the track's forces:
-    vehicle and bearing forces, the rails under the wheels (thread 0, before K), the
-    contacts (thread 1, after K)."""
+    """The rest of a force evaluation apart from the track's forces: vehicle and bearing
+    forces, the basis and the rails under the wheels, the contacts."""
     nv = m.n_vehicle
     for _ in range(n):
         ck.vehicle_and_bearing_forces(m, w, X, V, 0.3)
-        ck.rails_under_wheels(m, w, X, V)
+        tk.wheelset_basis(m.track, w.wheel_x, w.basis_sin, w.basis_cos)
+        tk.rail_at_wheelsets(m.track, X[nv:], V[nv:], w.basis_sin, w.basis_cos, w.rail_kin)
         ck._wheel_contacts(m, w, X[:nv], V[:nv], 0.3, w.vehicle_force)
 
 

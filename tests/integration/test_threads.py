@@ -64,9 +64,9 @@ def test_the_moving_window_shifts_alike_on_two_threads():
 
 
 def test_the_phase_counters_time_the_step_and_change_nothing():
-    # kernel.PHASES: with the counters on, each thread's cycles per phase; thread 0 never
-    # runs the vehicle's phases and thread 1 never the window's, both do work every step,
-    # and the state is the one of a run without counters, to the last bit
+    # kernel.PHASES: with the counters on, each thread's cycles per phase: both do work in
+    # every phase of their own, and the state is the one of a run without counters, to
+    # the last bit
     model = assemble(_scenario(duration=0.1))
     states, cycles = [], np.zeros((2, ck.N_PHASES), dtype=np.int64)
     for counted in (False, True):
@@ -82,10 +82,10 @@ def test_the_phase_counters_time_the_step_and_change_nothing():
     assert np.array_equal(states[0][1].q_outer, states[1][1].q_outer)  # rows written alike
     assert np.array_equal(states[0][1].rail_kin, states[1][1].rail_kin)
     assert (cycles >= 0).all()
-    work = [ck.PHASES.index(p) for p in ("predictor", "track modal forces | contacts",
-                                         "rails under the wheels | vehicle and bearings")]
-    assert (cycles[:, work] > 0).all()
-    assert cycles[1, ck.PHASES.index("wheel positions, window shift")] == 0
+    both = [0, 2, 3, 8, 9]  # predictor, kinematics, own rail's forces, loads, outputs
+    assert (cycles[:, both] > 0).all()
+    assert cycles[0, 5] > 0 and cycles[1, 4] > 0 and cycles[1, 6] > 0  # fasteners, vehicle,
+    # contacts
 
 
 def _advance_from(model, threads, spoil, n_steps=200, stride=10):

@@ -225,33 +225,15 @@ def vehicle_and_bearing_forces(m, w, X, V, carrier):
                               w.vehicle_force)
 
 
-@njit(cache=True, inline="always")
-def rails_under_wheels(m, w, X, V):
-    """The modal basis at the wheels and the rail kinematics under them (``w.rail_kin``;
-    the track state only).  The car's wheels are in the track kernel's paired layout
-    (both wheels of a wheelset at one x): one basis row per wheelset; otherwise one per
-    wheel (same numbers)."""
-    nv = m.n_vehicle
-    tr = m.track
-    q = X[nv:]
-    qd = V[nv:]
-    if tk.wheelsets_paired(m.wheel_rail, w.wheel_x):
-        tk.wheelset_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
-        tk.rail_at_wheelsets(tr, q, qd, w.basis_sin, w.basis_cos, w.rail_kin)
-    else:
-        tk.wheel_basis(tr, w.wheel_x, w.basis_sin, w.basis_cos)
-        tk.rail_at_wheels(tr, q, qd, m.wheel_rail, w.basis_sin, w.basis_cos, w.rail_kin)
-
-
 @njit(cache=True)
 def coupled_accelerations(m, w, X, V, carrier, A):
     """A = M^-1 F(X, V) of the coupled system at the wheel positions in ``w.wheel_x``.
 
     ``carrier`` = integral of Omega dt [rad]. Returns the 1-based index of a wheel that
     left its contact table (0 if none).  The body is :func:`vehicle_and_bearing_forces`,
-    :func:`rails_under_wheels`, the contacts, the track's accelerations and the vehicle's,
-    written out: measured, calling the parts (each taking the model tuple) made the step
-    ~6 us slower."""
+    the basis and the rails under the wheels, the contacts, the track's accelerations and
+    the vehicle's, written out: measured, calling the parts (each taking the model tuple)
+    made the step ~6 us slower."""
     nv = m.n_vehicle
     Xv = X[:nv]
     Vv = V[:nv]
@@ -435,28 +417,32 @@ def advance(m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride, record_
 
 
 # The two-thread step (:func:`advance_pair`).  Each thread owns a part of the state and
-# is the only one to touch its large arrays: thread 0 the track (rail modes, slabs: X, V,
-# A, the modal basis, the track workspace), thread 1 the vehicle (its DOFs, bearings,
-# contacts).  What crosses between the cores per step is small: the rail kinematics under
-# the wheels and the wheel positions (0 -> 1), the wheel loads on the rails (1 -> 0).
-# (Measured on the 2-core machine: reading 47 kB that the other core has just written
-# takes 14.8 us against 1.0 us from the own cache, and a split by coordinate ranges, which
-# passed the rails' state across every step, was no faster than one thread.)  A step:
-#   thread 0: predictor on the track, the window shift if due, basis and rail kinematics
-#             at the wheels, K> | the track's modal forces | >L the wheel loads and 1/m;
-#   thread 1: predictor on the vehicle, vehicle and bearing forces | >K the contacts, L>
-#             | the vehicle's M^-1 F;
-# with one-way barriers: thread 0 publishes K (the rails under the wheels) and goes on,
-# thread 1 waits for it; thread 1 publishes L (the wheel loads) and goes on into its next
-# step, thread 0 waits for it.  Neither overwrites what the other still reads: thread 0
-# writes the next rails only after L, which thread 1 passes once its contacts have read
-# them, and thread 1 writes the next loads only after the next K.  (Measured: thread 0,
-# which carries most of the step, no longer waits for the vehicle's forces at K; 0.97 of
-# the two-way barriers' step time, same process, alternating.)  At output steps both
-# check their part is finite and meet (both ways); thread 1, early there, writes its part
-# of the row before the meet, thread 0 after it.  Every number is computed by the same functions in the
-# same order as in :func:`advance` (the parts are independent), so the results are the
-# same to the last bit.
+# is the only one to touch its large arrays: thread 0 the left rail (its modes in X, V, A,
+# A_prev), the slabs, the pads and the fastener-domain transforms; thread 1 the vehicle
+# (its DOFs, bearings, contacts) and the right rail.  Each computes its own copy of the
+# wheel positions and the modal basis (the same numbers: rows 0-3 and 4-7 of the
+# workspace's basis) and shifts its own part of the moving window.  What crosses between
+# the cores per step is under 6 kB: the left rail's kinematics under the wheels (0 -> 1),
+# the right rail's folded fastener channels (1 -> 0), its rows of the fasteners' modal
+# forces (0 -> 1), the wheel loads (1 -> 0).  (Measured on the 2-core machine: reading
+# 47 kB that the other core has just written takes 14.8 us against 1.0 us from the own
+# cache, and an earlier split by coordinate ranges, which passed the rails' state across
+# every step, was no faster than one thread.)  A step:
+#   thread 0: predictor (left rail, slabs), window, basis, left rail's kinematics, K> |
+#             left rail's and slabs' internal forces, left rail's fold | >F the DSTs,
+#             pads and absorbers, G> | left rail's unfold | >L loads and 1/m (left, slabs);
+#   thread 1: predictor (vehicle, right rail), window, basis, right rail's kinematics,
+#             internal forces and fold, F> | vehicle and bearing forces | >K the contacts,
+#             L> | >G right rail's unfold, loads and 1/m, the vehicle's M^-1 F;
+# with one-way barriers (the publisher goes on, the other waits for what it reads).
+# Neither overwrites what the other still reads: each writes its next kinematics, fold,
+# fastener forces or loads only after passing the other's next barrier, which the other
+# publishes once it has read them.  At output steps both check their part is finite,
+# write their part of the row (thread 0 reads the right rail's kinematics there, which
+# thread 1 rewrites only after the meet) and meet both ways.  Every number is computed by
+# the same functions in the same order as in :func:`advance` (per rail, per slab and per
+# fastener the parts are independent; the DSTs are the same matrix products), so the
+# results are the same to the last bit.
 # slots of the shared int64 array: wheel beyond its table (thread 1 -> 0), part finite
 # (one per thread), the barrier's patience (sync.meet; set by the caller)
 SH_BEYOND, SH_FINITE, SH_PATIENCE = 0, 1, 3
@@ -464,10 +450,13 @@ SHARED_SIZE = 4
 # A shared array of SHARED_SIZE + 2 N_PHASES slots also collects, per thread, the cycles
 # (sync.cycle_counter) spent in each phase of the step (thread me's phase k in slot
 # SHARED_SIZE + me N_PHASES + k; benchmarks/two_threads.py --phases), in this order:
-PHASES = ("predictor", "wheel positions, window shift",
-          "rails under the wheels | vehicle and bearings", "waiting at K",
-          "track modal forces | contacts", "waiting at L",
-          "wheel loads and 1/m | vehicle M^-1 F", "output steps: check, meet, record")
+PHASES = ("predictor (own rail; slabs | vehicle)", "wheel positions, window shift",
+          "basis, kinematics of the own rail", "own rail's forces and fold (slabs on 0)",
+          "waiting for rail 1's fold | vehicle and bearings",
+          "fastener forces | waiting for rail 0's kinematics",
+          "unfold rail 0 | contacts", "waiting for the loads | for the fastener forces",
+          "own rail's loads and 1/m (| unfold before; vehicle M^-1 F)",
+          "output steps: check, record, meet")
 N_PHASES = len(PHASES)
 
 
@@ -494,10 +483,24 @@ def _lap(shared, me, phase, since):
 
 
 @njit(cache=True, inline="always")
+def _rail_block(tr, rail):
+    """(start, stop) of rail ``rail``'s block in the track's part of the state."""
+    n_rail = tr.off_rail[1] - tr.off_rail[0]
+    return tr.off_rail[rail], tr.off_rail[rail] + n_rail
+
+
+@njit(cache=True, inline="always")
 def _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me):
+    """The predictor on thread ``me``'s part: its rail, and the slabs (0) or the vehicle (1)."""
     nv = m.n_vehicle
+    tr = m.track
+    lo, hi = _rail_block(tr, me)
+    lo += nv
+    hi += nv
+    zhai_predict_general(X[lo:hi], V[lo:hi], A[lo:hi], A_prev[lo:hi], dt, first, psi, phi)
     if me == 0:
-        zhai_predict_general(X[nv:], V[nv:], A[nv:], A_prev[nv:], dt, first, psi, phi)
+        b = nv + tr.off_slab
+        zhai_predict_general(X[b:], V[b:], A[b:], A_prev[b:], dt, first, psi, phi)
     else:
         zhai_predict_general(X[:nv], V[:nv], A[:nv], A_prev[:nv], dt, first, psi, phi)
 
@@ -505,24 +508,46 @@ def _part_predict(m, X, V, A, A_prev, dt, first, psi, phi, me):
 @njit(cache=True, inline="always")
 def _part_finite(m, A, me):
     nv = m.n_vehicle
+    tr = m.track
+    lo, hi = _rail_block(tr, me)
+    if not _all_finite(A[nv + lo:nv + hi], hi - lo):
+        return False
     if me == 0:
-        return _all_finite(A[nv:], A.shape[0] - nv)
+        b = nv + tr.off_slab
+        return _all_finite(A[b:], A.shape[0] - b)
     return _all_finite(A[:nv], nv)
 
 
 @njit(cache=True, inline="always")
-def _track_accelerations_from_forces(m, w, A):
-    """The track's A from its modal forces in A[nv:] and the wheel loads (thread 0)."""
-    qdd = A[m.n_vehicle:]
-    tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 0)
-    tk.rail_accelerations(m.track, qdd, w.basis_sin, w.wheel_loads, 1)
-    tk.slab_accelerations(m.track, qdd)
+def _part_window_shift(m, me, q, qd, a_prev, wheel_x, buf, ws):
+    """:func:`track.kernel.window_step` on thread ``me``'s part (its rail; thread 0 also
+    the slabs and the pads' memory), moving its copy of the wheel positions.  Returns the
+    shift [m] (0 if none is due); both threads decide alike from the same positions."""
+    tr = m.track
+    win = m.window
+    if not tk.window_due(wheel_x, m.shift_beyond):
+        return 0.0
+    tk.shift_rail(tr, win, q, me, buf)
+    tk.shift_rail(tr, win, qd, me, buf)
+    tk.shift_rail(tr, win, a_prev, me, buf)
+    if me == 0:
+        tk.shift_slabs(tr, win, q)
+        tk.shift_slabs(tr, win, qd)
+        tk.shift_slabs(tr, win, a_prev)
+        if tr.pad_model == tk.PAD_LOSS_FACTOR:
+            tk.shift_pad_memory(tr, ws, win.shift_slabs * tr.n_seat)
+    for i in range(wheel_x.shape[0]):
+        wheel_x[i] -= win.shift
+    return win.shift
 
 
 def pair_possible(m) -> bool:
     """Whether :func:`advance_pair` can run model ``m``: the wheels in the track kernel's
-    paired layout (the model car)."""
-    return bool(tk.wheelsets_paired(m.wheel_rail, m.wheel_x0))
+    paired layout (the model car) and, on discrete fasteners, the DST transform (the
+    uniform layout)."""
+    tr = m.track
+    return bool(tk.wheelsets_paired(m.wheel_rail, m.wheel_x0)
+                and (tr.n_f == 0 or tr.transform == tk.TRANSFORM_DST))
 
 
 @njit(cache=True, nogil=True)
@@ -538,6 +563,7 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     :func:`pair_possible`."""
     nv = m.n_vehicle
     tr = m.track
+    ws = w.track_ws
     patience = shared[SH_PATIENCE]
     first = clock[T_FIRST] > 0.0
     step_count = clock[T_STEP]
@@ -545,10 +571,19 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
     origin = clock[T_WINDOW_ORIGIN]
     row = np.empty(1, dtype=np.int64)  # this thread's next output row (once per call)
     row[0] = out_index[0]
+    rail = me  # the rail this thread owns
+    # thread 1's own wheel positions, basis rows (the workspace's rows 4-7: the paired
+    # basis uses rows 0-3) and window scratch, so that nothing of these is shared
+    wheel_x = w.wheel_x if me == 0 else w.wheel_x.copy()
+    n_pairs = w.wheel_x.shape[0] // 2
+    basis_sin = w.basis_sin[me * n_pairs:(me + 1) * n_pairs]
+    basis_cos = w.basis_cos[me * n_pairs:(me + 1) * n_pairs]
+    shift_buf = m.window.buf if me == 0 else np.empty_like(m.window.buf)
+    q, qd, qdd, a_prev = X[nv:], V[nv:], A[nv:], A_prev[nv:]
     if me == 0:
-        tk.begin_stepping(tr, w.track_ws, dt)  # loss-factor pads advance once per step
+        tk.begin_stepping(tr, ws, dt)  # loss-factor pads advance once per step
         w.track_origin[0] = origin
-    count = 1  # the clock is read by both before either writes it
+    count = 1  # the clock and the wheel positions are read by both before either writes
     if not sync.meet(flags, me, count, patience):
         return STATUS_PARTNER_LOST
     mark = _mark(shared)
@@ -565,55 +600,82 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
             clock[T_STEP] = step_count
             clock[T_TIME] = time
             clock[T_CARRIER] = carrier
-            wheel_positions(m, origin, time, w.wheel_x)
-            if m.use_window:  # as in advance: the window moves after the predictor
-                origin += tk.window_step(tr, m.window, m.shift_beyond, w.wheel_x, X[nv:],
-                                         V[nv:], A_prev[nv:], w.track_ws)
+        wheel_positions(m, origin, time, wheel_x)
+        if m.use_window:  # as in advance: the window moves after the predictor
+            origin += _part_window_shift(m, me, q, qd, a_prev, wheel_x, shift_buf, ws)
+            if me == 0:
                 clock[T_WINDOW_ORIGIN] = origin
                 w.track_origin[0] = origin
-            mark = _lap(shared, me, 1, mark)
-            rails_under_wheels(m, w, X, V)
-        else:
-            vehicle_and_bearing_forces(m, w, X, V, carrier)
+        mark = _lap(shared, me, 1, mark)
+        tk.wheelset_basis(tr, wheel_x, basis_sin, basis_cos)
+        tk.rail_at_wheelsets_on(tr, q, qd, rail, basis_sin, basis_cos, w.rail_kin)
         mark = _lap(shared, me, 2, mark)
-        count += 1  # K (0 -> 1): the rails under the wheels are known
+        count += 1  # K (0 -> 1): rail 0 under the wheels; F (1 -> 0): rail 1 folded
         if me == 0:
-            sync.publish(flags, me, count)  # the track's forces do not wait for the wheels
-        elif not sync.wait_for_partner(flags, me, count, patience):
-            return STATUS_PARTNER_LOST
+            sync.publish(flags, me, count)
+        tk.rail_internal_forces(tr, q, qd, qdd, rail)
+        if tr.n_f > 0:
+            tk.fold_rail_dst(tr, q, qd, ws, rail)
+        if me == 0:
+            tk.slab_internal_forces(tr, q, qd, qdd)
         mark = _lap(shared, me, 3, mark)
         if me == 0:
-            tk.track_forces(tr, w.track_ws, X[nv:], V[nv:], A[nv:])
+            if not sync.wait_for_partner(flags, me, count, patience):  # F
+                return STATUS_PARTNER_LOST
+            mark = _lap(shared, me, 4, mark)
+            if tr.n_f > 0:
+                tk.fastener_forces_dst(tr, ws, q, qd, qdd)
+            count += 1  # G (0 -> 1): the fastener forces; L (1 -> 0): the wheel loads
+            sync.publish(flags, me, count)
+            mark = _lap(shared, me, 5, mark)
+            if tr.n_f > 0:
+                tk.unfold_rail_dst(tr, ws, qdd, rail)
+            mark = _lap(shared, me, 6, mark)
+            if not sync.wait_for_partner(flags, me, count, patience):  # L
+                return STATUS_PARTNER_LOST
+            mark = _lap(shared, me, 7, mark)
         else:
+            sync.publish(flags, me, count)  # F
+            vehicle_and_bearing_forces(m, w, X, V, carrier)
+            mark = _lap(shared, me, 4, mark)
+            if not sync.wait_for_partner(flags, me, count, patience):  # K
+                return STATUS_PARTNER_LOST
+            mark = _lap(shared, me, 5, mark)
             shared[SH_BEYOND] = _wheel_contacts(m, w, X[:nv], V[:nv], carrier,
                                                 w.vehicle_force)
-        mark = _lap(shared, me, 4, mark)
-        count += 1  # L (1 -> 0): the wheel loads are known
-        if me == 1:
-            sync.publish(flags, me, count)  # the vehicle's next step needs nothing of the track's
-        elif not sync.wait_for_partner(flags, me, count, patience):
-            return STATUS_PARTNER_LOST
-        mark = _lap(shared, me, 5, mark)
+            count += 1
+            sync.publish(flags, me, count)  # L
+            mark = _lap(shared, me, 6, mark)
         beyond = shared[SH_BEYOND]
         if beyond > 0:
             if me == 0:
                 clock[T_STATUS_T] = time
                 clock[T_STATUS_WHEEL] = beyond
             return STATUS_OUT_OF_TABLE
+        if me == 1:
+            if not sync.wait_for_partner(flags, me, count, patience):  # G
+                return STATUS_PARTNER_LOST
+            mark = _lap(shared, me, 7, mark)
+            if tr.n_f > 0:
+                tk.unfold_rail_dst(tr, ws, qdd, rail)
+        tk.rail_accelerations(tr, qdd, basis_sin, w.wheel_loads, rail)
         if me == 0:
-            _track_accelerations_from_forces(m, w, A)
+            tk.slab_accelerations(tr, qdd)
         else:
             vk.accelerations(m.vehicle, w.vehicle_force, A[:nv])
-        mark = _lap(shared, me, 6, mark)
+        mark = _lap(shared, me, 8, mark)
         if step % stride == 0:
             finite = _part_finite(m, A, me)
             shared[SH_FINITE + me] = 1 if finite else 0
             recorded = is_recorded(step, time, stride, record_from, dt, row, out.time.shape[0])
-            if me == 1 and finite and recorded:
-                # thread 1 is early here (it waits for the track's forces): it writes its
-                # part of the row before the meet; the row counts only once both parts
-                # are known finite (else the run stops and the row is not one of its rows)
-                record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row[0])
+            if finite and recorded:
+                # each thread writes its part of the row before the meet (thread 0 reads
+                # rail 1's kinematics, which thread 1 rewrites only after the meet); the
+                # row counts only once both parts are known finite
+                if me == 0:
+                    record_track(m, w, X, out, row[0])
+                else:
+                    record_vehicle(m, w, X, V, A, time - record_from, carrier, out, row[0])
             count += 1
             if not sync.meet(flags, me, count, patience):
                 return STATUS_PARTNER_LOST
@@ -622,10 +684,8 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                     clock[T_STATUS_T] = time
                 return STATUS_NOT_FINITE
             if recorded:
-                if me == 0:
-                    record_track(m, w, X, out, row[0])
                 row[0] += 1
-            mark = _lap(shared, me, 7, mark)
+            mark = _lap(shared, me, 9, mark)
     if me == 0:
         out_index[0] = row[0]
     return STATUS_OK

@@ -304,6 +304,13 @@ def rail_at_wheelsets(tr, q, qd, basis_sin, basis_cos, out):
             _rail_under_wheel(tr, q, qd, r, basis_sin[p], basis_cos[p], out[2 * p + r])
 
 
+@njit(cache=True, inline="always")
+def rail_at_wheelsets_on(tr, q, qd, rail, basis_sin, basis_cos, out):
+    """:func:`rail_at_wheelsets` for one rail: rows 2 p + ``rail`` of ``out``."""
+    for p in range(out.shape[0] // 2):
+        _rail_under_wheel(tr, q, qd, rail, basis_sin[p], basis_cos[p], out[2 * p + rail])
+
+
 @njit(cache=True)
 def rail_point(tr, q, qd, rail, x, out):
     """Rail kinematics (the 9 columns of :func:`rail_at_wheels`) at one x on one rail."""
@@ -353,32 +360,44 @@ def _stiffness_force(g, q, k, n):
 
 @njit(cache=True)
 def _internal_forces(tr, q, qd, gen):
-    """Rail bending/shear/torsion, smeared support, slab plate + foundation: gen = -K q - C q'.
-
-    On discrete fasteners (n_f > 0) the smeared-support arrays are zero by construction
-    (``model.build_track``) and the rails carry no damping of their own, so the rail
-    blocks are -K q alone: a pass that does not stream five zero arrays."""
+    """Rail bending/shear/torsion, smeared support, slab plate + foundation: gen = -K q - C q'
+    (:func:`rail_internal_forces` of each rail, then :func:`slab_internal_forces`)."""
     for r in range(2):
-        o, op, ov, ot, oe = rail_fields(tr, r)
-        if tr.n_f > 0:
-            # the W pass and then the shear coupling, as below (fusing the two passes
-            # changes the fused multiply-adds, so the last bits of the numbers)
-            _stiffness_force(gen[o:op], q[o:op], tr.k_ww, tr.n_w)
-            if tr.n_psi > 0:
-                _timoshenko_force(gen[o:op], gen[op:ov], q[o:op], q[op:ov], tr.k_wp, tr.k_pp,
-                                  tr.n_psi)
-            _stiffness_force(gen[ov:ot], q[ov:ot], tr.k_vv, tr.n_v)
-            _stiffness_force(gen[ot:oe], q[ot:oe], tr.k_tt, tr.n_t)
-            continue
-        _diag_force(gen[o:op], q[o:op], qd[o:op], tr.k_ww, tr.f_ww, tr.c_ww, tr.n_w)
+        rail_internal_forces(tr, q, qd, gen, r)
+    slab_internal_forces(tr, q, qd, gen)
+
+
+@njit(cache=True, inline="always")
+def rail_internal_forces(tr, q, qd, gen, r):
+    """Rail ``r``'s block of gen = -K q - C q'.  On discrete fasteners (n_f > 0) the
+    smeared-support arrays are zero by construction (``model.build_track``) and the rails
+    carry no damping of their own, so the rail blocks are -K q alone: a pass that does not
+    stream five zero arrays."""
+    o, op, ov, ot, oe = rail_fields(tr, r)
+    if tr.n_f > 0:
+        # the W pass and then the shear coupling, as below (fusing the two passes
+        # changes the fused multiply-adds, so the last bits of the numbers)
+        _stiffness_force(gen[o:op], q[o:op], tr.k_ww, tr.n_w)
         if tr.n_psi > 0:
             _timoshenko_force(gen[o:op], gen[op:ov], q[o:op], q[op:ov], tr.k_wp, tr.k_pp,
                               tr.n_psi)
-        _diag_force(gen[ov:ot], q[ov:ot], qd[ov:ot], tr.k_vv, tr.f_vv, tr.c_vv, tr.n_v)
-        _diag_force(gen[ot:oe], q[ot:oe], qd[ot:oe], tr.k_tt, tr.f_tt, tr.c_tt, tr.n_t)
-        for k in range(tr.f_vt.shape[0]):
-            gen[ov + k] -= tr.f_vt[k] * q[ot + k] + tr.c_vt[k] * qd[ot + k]
-            gen[ot + k] -= tr.f_vt[k] * q[ov + k] + tr.c_vt[k] * qd[ov + k]
+        _stiffness_force(gen[ov:ot], q[ov:ot], tr.k_vv, tr.n_v)
+        _stiffness_force(gen[ot:oe], q[ot:oe], tr.k_tt, tr.n_t)
+        return
+    _diag_force(gen[o:op], q[o:op], qd[o:op], tr.k_ww, tr.f_ww, tr.c_ww, tr.n_w)
+    if tr.n_psi > 0:
+        _timoshenko_force(gen[o:op], gen[op:ov], q[o:op], q[op:ov], tr.k_wp, tr.k_pp,
+                          tr.n_psi)
+    _diag_force(gen[ov:ot], q[ov:ot], qd[ov:ot], tr.k_vv, tr.f_vv, tr.c_vv, tr.n_v)
+    _diag_force(gen[ot:oe], q[ot:oe], qd[ot:oe], tr.k_tt, tr.f_tt, tr.c_tt, tr.n_t)
+    for k in range(tr.f_vt.shape[0]):
+        gen[ov + k] -= tr.f_vt[k] * q[ot + k] + tr.c_vt[k] * qd[ot + k]
+        gen[ot + k] -= tr.f_vt[k] * q[ov + k] + tr.c_vt[k] * qd[ov + k]
+
+
+@njit(cache=True, inline="always")
+def slab_internal_forces(tr, q, qd, gen):
+    """The slabs' block of gen: plate modes on the foundation, lateral support."""
     n_s = tr.n_s
     for i in range(tr.n_slabs):
         b = tr.off_slab + i * n_s
@@ -480,21 +499,30 @@ def _rail_pad_terms_dst(tr, q, qd, ws):
     chan_out[CH_TORSION + r] = k_t phi + c_t phi'.  With absorbing ends, also folds w' and
     v' into ``ws.zone_in`` (rows CH_VERTICAL + r, CH_LATERAL + r; for
     :func:`_absorber_forces`) in the same pass over the modes."""
+    for r in range(2):
+        fold_rail_dst(tr, q, qd, ws, r)
+    np.dot(ws.chan_in, tr.S0, ws.chan_out)  # S0 symmetric: (S0 B^T)^T = B S0
+
+
+@njit(cache=True, inline="always")
+def fold_rail_dst(tr, q, qd, ws, r):
+    """Rail ``r``'s rows of ``ws.chan_in`` (and of ``ws.zone_in`` with absorbing ends):
+    its modes folded onto the DST bins (see :func:`_rail_pad_terms_dst`)."""
     B = ws.chan_in  # (N_CHANNELS, N-1) folded modal channels
     Z = ws.zone_in  # (4, N-1) folded w', v' for the absorbing ends
-    B[:, :] = 0.0
+    vertical, lateral, torsion = CH_VERTICAL + r, CH_LATERAL + r, CH_TORSION + r
+    B[vertical, :] = 0.0
+    B[lateral, :] = 0.0
+    B[torsion, :] = 0.0
     absorbing = tr.n_zone > 0
     if absorbing:
-        Z[:, :] = 0.0
-    for r in range(2):
-        o, _, ov, ot, _ = rail_fields(tr, r)
-        vertical, lateral, torsion = CH_VERTICAL + r, CH_LATERAL + r, CH_TORSION + r
-        _fold_into(B, vertical, q, qd, o, tr.n_w, tr.kv, tr.cv, Z,
-                   vertical if absorbing else -1)
-        _fold_into(B, lateral, q, qd, ov, tr.n_v, tr.kl, tr.cl, Z, lateral if absorbing else -1)
-        _fold_twice(B, lateral, -tr.e_f * tr.kl, -tr.e_f * tr.cl, torsion, tr.kt, tr.ct,
-                    q, qd, ot, tr.n_t)
-    np.dot(B, tr.S0, ws.chan_out)  # S0 symmetric: (S0 B^T)^T = B S0
+        Z[vertical, :] = 0.0
+        Z[lateral, :] = 0.0
+    o, _, ov, ot, _ = rail_fields(tr, r)
+    _fold_into(B, vertical, q, qd, o, tr.n_w, tr.kv, tr.cv, Z, vertical if absorbing else -1)
+    _fold_into(B, lateral, q, qd, ov, tr.n_v, tr.kl, tr.cl, Z, lateral if absorbing else -1)
+    _fold_twice(B, lateral, -tr.e_f * tr.kl, -tr.e_f * tr.cl, torsion, tr.kt, tr.ct,
+                q, qd, ot, tr.n_t)
 
 
 @njit(cache=True, fastmath=_FAST)
@@ -638,10 +666,16 @@ def _absorber_forces(tr, q, qd, ws):
 def _add_pad_forces_dst(tr, ws, gen):
     np.dot(ws.force_in, tr.S0, ws.force_out)  # (N_CHANNELS, N-1)
     for r in range(2):
-        o, _, ov, ot, _ = rail_fields(tr, r)
-        _unfold_into(ws.force_out, CH_VERTICAL + r, gen, o, tr.n_w)
-        _unfold_into(ws.force_out, CH_LATERAL + r, gen, ov, tr.n_v)
-        _unfold_into(ws.force_out, CH_TORSION + r, gen, ot, tr.n_t)
+        unfold_rail_dst(tr, ws, gen, r)
+
+
+@njit(cache=True, inline="always")
+def unfold_rail_dst(tr, ws, gen, r):
+    """The pad forces' modal projections (``ws.force_out``) added to rail ``r``'s block."""
+    o, _, ov, ot, _ = rail_fields(tr, r)
+    _unfold_into(ws.force_out, CH_VERTICAL + r, gen, o, tr.n_w)
+    _unfold_into(ws.force_out, CH_LATERAL + r, gen, ov, tr.n_v)
+    _unfold_into(ws.force_out, CH_TORSION + r, gen, ot, tr.n_t)
 
 
 @njit(cache=True, fastmath=_FAST)
@@ -707,6 +741,21 @@ def track_forces(tr, ws, q, qd, gen):
             _add_pad_forces_dense(tr, ws, gen)
         if tr.n_slabs > 0:
             _add_slab_pad_forces(tr, ws, gen)
+
+
+@njit(cache=True, inline="always")
+def fastener_forces_dst(tr, ws, q, qd, gen):
+    """The fastener-domain middle of :func:`track_forces` on the DST path, once both rails
+    are folded (:func:`fold_rail_dst`): the DST to the fasteners, the pad and absorber
+    forces, the DST back (``ws.force_out``, for :func:`unfold_rail_dst`), and the pads'
+    forces on the slabs (gen's slab block, after :func:`slab_internal_forces`)."""
+    np.dot(ws.chan_in, tr.S0, ws.chan_out)
+    _pad_forces(tr, q, qd, ws)
+    if tr.n_zone > 0:
+        _absorber_forces(tr, q, qd, ws)
+    np.dot(ws.force_in, tr.S0, ws.force_out)
+    if tr.n_slabs > 0:
+        _add_slab_pad_forces(tr, ws, gen)
 
 
 @njit(cache=True)
@@ -863,12 +912,24 @@ def shift_window(tr, win, vec):
     [0, L - shift] and 0 beyond; slabs move back by ``shift_slabs`` and new slabs enter
     at rest.  Apply it to every stored state vector at the same step."""
     for r in range(2):
-        ow, op, ov, ot, _ = rail_fields(tr, r)
-        for P, start, n in ((win.P_w, ow, tr.n_w), (win.P_psi, op, tr.n_psi),
-                            (win.P_v, ov, tr.n_v), (win.P_t, ot, tr.n_t)):
-            if n > 0:
-                np.dot(P, vec[start:start + n], win.buf[:n])
-                vec[start:start + n] = win.buf[:n]
+        shift_rail(tr, win, vec, r, win.buf)
+    shift_slabs(tr, win, vec)
+
+
+@njit(cache=True, inline="always")
+def shift_rail(tr, win, vec, r, buf):
+    """Rail ``r``'s fields of :func:`shift_window` (``buf``: scratch of n_max)."""
+    ow, op, ov, ot, _ = rail_fields(tr, r)
+    for P, start, n in ((win.P_w, ow, tr.n_w), (win.P_psi, op, tr.n_psi),
+                        (win.P_v, ov, tr.n_v), (win.P_t, ot, tr.n_t)):
+        if n > 0:
+            np.dot(P, vec[start:start + n], buf[:n])
+            vec[start:start + n] = buf[:n]
+
+
+@njit(cache=True, inline="always")
+def shift_slabs(tr, win, vec):
+    """The slabs' part of :func:`shift_window`."""
     m = win.shift_slabs
     for i in range(tr.n_slabs):
         src = i + m
@@ -897,6 +958,15 @@ def shift_pad_memory(tr, ws, n_fasteners):
                         ws.branch_stretch[r, j, c, i] = 0.0
 
 
+@njit(cache=True, inline="always")
+def window_due(wheel_x, shift_beyond):
+    """Whether the rearmost wheel's window x is at or beyond ``shift_beyond``."""
+    x_rear = wheel_x[0]
+    for i in range(wheel_x.shape[0]):
+        x_rear = min(x_rear, wheel_x[i])
+    return x_rear >= shift_beyond
+
+
 @njit(cache=True)
 def window_step(tr, win, shift_beyond, wheel_x, q, qd, a_prev, ws):
     """Move the window if the rearmost wheel's window x is at or beyond ``shift_beyond``
@@ -904,10 +974,7 @@ def window_step(tr, win, shift_beyond, wheel_x, q, qd, a_prev, ws):
     accelerations, move the loss-factor pads' state in ``ws`` with them, and move the
     wheels back by the shift.  Returns the shift [m] (0 if none); the caller adds it to
     the window origin and then evaluates the new accelerations as usual."""
-    x_rear = wheel_x[0]
-    for i in range(wheel_x.shape[0]):
-        x_rear = min(x_rear, wheel_x[i])
-    if x_rear < shift_beyond:
+    if not window_due(wheel_x, shift_beyond):
         return 0.0
     shift_window(tr, win, q)
     shift_window(tr, win, qd)
