@@ -13,9 +13,10 @@ update of the whole state vector (memory-bound, the same work in every revision)
 track stages are the parts of ``track_accelerations`` in its order; they run on the
 state the step leaves, so their sum matches ``track_accelerations`` within the noise.
 BLAS and numba are put on one thread before numpy is imported.  "full step, two threads"
-is the same step split over two cores (``simulation.kernel.advance_pair``), with the two
-halves it runs side by side; it needs both cores free (another busy process makes it
-slower than one thread: the spin barriers wait for a descheduled partner).
+is the same step split over two cores (``simulation.kernel.advance_pair``, by rail; where
+its time goes per thread: ``two_threads.py --phases``), with the track's modal forces and
+the rest of an evaluation timed apart; it needs both cores free (another busy process
+makes it slower than one thread: the spin barriers wait for a descheduled partner).
 """
 
 from __future__ import annotations
@@ -152,7 +153,7 @@ def _track_stage(m, w, X, V, A, stage, n):
         elif stage == 4:
             tk._add_pad_forces_dst(tr, ws, gen)
         elif stage == 5:
-            tk._add_slab_pad_forces(tr, ws, gen)
+            tk.add_slab_pad_forces(tr, ws, gen)
         elif stage == 6:  # the wheelset loads and the 1/m scaling, one pass per field
             for r in range(2):
                 o, op, ov, ot, oe = tk.rail_fields(tr, r)

@@ -627,6 +627,8 @@ def advance_pair(me, m, w, X, V, A, A_prev, clock, dt, psi, phi, n_steps, stride
                 tk.fastener_forces_dst(tr, ws, q, qd, qdd)
             count += 1  # G (0 -> 1): the fastener forces; L (1 -> 0): the wheel loads
             sync.publish(flags, me, count)
+            if tr.n_f > 0 and tr.n_slabs > 0:
+                tk.add_slab_pad_forces(tr, ws, qdd)  # thread 0's own: after G
             mark = _lap(shared, me, 5, mark)
             if tr.n_f > 0:
                 tk.unfold_rail_dst(tr, ws, qdd, rail)

@@ -607,7 +607,8 @@ def begin_stepping(tr, ws, dt):
 def _pad_forces(tr, q, qd, ws):
     """Pad forces = rail-side terms minus slab-side terms.  Fills the point forces on the
     rails at the fasteners (force_in rows: vertical, lateral, torsion per rail), the seat
-    forces on the slabs (seat_force, slab_gen) and the pad_force output.  Loss-factor
+    forces on the slabs (seat_force; :func:`add_slab_pad_forces` projects them) and the
+    pad_force output.  Loss-factor
     pads: the terms are k_ref w_inf u, turned into forces by the relaxing pad law."""
     if tr.n_slabs > 0:
         for i in range(tr.n_slabs):
@@ -641,8 +642,6 @@ def _pad_forces(tr, q, qd, ws):
             F[CH_VERTICAL + r, j] = -fv
             F[CH_LATERAL + r, j] = -fl
             F[CH_TORSION + r, j] = -mt + tr.e_f * fl
-    if tr.n_slabs > 0:
-        np.dot(ws.seat_force, tr.seat_shape, ws.slab_gen)
 
 
 @njit(cache=True)
@@ -695,7 +694,10 @@ def _add_pad_forces_dense(tr, ws, gen):
 
 
 @njit(cache=True, fastmath=_FAST)
-def _add_slab_pad_forces(tr, ws, gen):
+def add_slab_pad_forces(tr, ws, gen):
+    """The pads' forces on the slabs (``ws.seat_force``, ``ws.pad_force``, from
+    :func:`_pad_forces`) added to the slabs' block of gen: plate modes and lateral."""
+    np.dot(ws.seat_force, tr.seat_shape, ws.slab_gen)
     for i in range(tr.n_slabs):
         b = tr.off_slab + i * tr.n_s
         for m in range(tr.n_s):
@@ -740,22 +742,20 @@ def track_forces(tr, ws, q, qd, gen):
         else:
             _add_pad_forces_dense(tr, ws, gen)
         if tr.n_slabs > 0:
-            _add_slab_pad_forces(tr, ws, gen)
+            add_slab_pad_forces(tr, ws, gen)
 
 
 @njit(cache=True, inline="always")
 def fastener_forces_dst(tr, ws, q, qd, gen):
     """The fastener-domain middle of :func:`track_forces` on the DST path, once both rails
     are folded (:func:`fold_rail_dst`): the DST to the fasteners, the pad and absorber
-    forces, the DST back (``ws.force_out``, for :func:`unfold_rail_dst`), and the pads'
-    forces on the slabs (gen's slab block, after :func:`slab_internal_forces`)."""
+    forces, the DST back (``ws.force_out``, for :func:`unfold_rail_dst`); the pads' forces
+    on the slabs follow with :func:`add_slab_pad_forces`."""
     np.dot(ws.chan_in, tr.S0, ws.chan_out)
     _pad_forces(tr, q, qd, ws)
     if tr.n_zone > 0:
         _absorber_forces(tr, q, qd, ws)
     np.dot(ws.force_in, tr.S0, ws.force_out)
-    if tr.n_slabs > 0:
-        _add_slab_pad_forces(tr, ws, gen)
 
 
 @njit(cache=True)
