@@ -543,11 +543,11 @@ def _part_window_shift(m, me, q, qd, a_prev, wheel_x, buf, ws):
 
 def pair_possible(m) -> bool:
     """Whether :func:`advance_pair` can run model ``m``: the wheels in the track kernel's
-    paired layout (the model car) and, on discrete fasteners, the DST transform (the
-    uniform layout)."""
+    paired layout (the model car) on discrete fasteners with the DST transform (the
+    uniform layout, what the coupled model builds; other tracks step on one thread)."""
     tr = m.track
     return bool(tk.wheelsets_paired(m.wheel_rail, m.wheel_x0)
-                and (tr.n_f == 0 or tr.transform == tk.TRANSFORM_DST))
+                and tr.n_f > 0 and tr.transform == tk.TRANSFORM_DST)
 
 
 @njit(cache=True, nogil=True)
