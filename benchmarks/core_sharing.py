@@ -39,20 +39,10 @@ from axlebox.scenario import scenario_from_dict  # noqa: E402
 from axlebox.simulation import assemble  # noqa: E402
 from axlebox.simulation.run import initial_state  # noqa: E402
 from axlebox.track import kernel as tk  # noqa: E402
+from two_threads import busy_seconds  # noqa: E402  (this directory, run as a script)
 
 SCENARIO = {"run": {"speed": 300 / 3.6, "duration": 0.5, "dt": 1e-5},
             "wheels": [{"wheelset": 1, "harmonics": [{"order": 20, "amplitude": 1e-5}]}]}
-
-
-def _busy_seconds() -> tuple[float, float]:
-    """(CPU seconds of the whole machine, of this process) so far (/proc; Linux)."""
-    tick = os.sysconf("SC_CLK_TCK")
-    with open("/proc/stat") as f:
-        fields = [int(x) for x in f.readline().split()[1:]]
-    machine = sum(fields) - fields[3] - fields[4]  # all but idle and iowait
-    with open("/proc/self/stat") as f:
-        own = f.read().rsplit(")", 1)[1].split()
-    return machine / tick, (int(own[11]) + int(own[12])) / tick
 
 
 @njit(cache=True, nogil=True)
@@ -118,12 +108,12 @@ def measure(rounds: int = 12, chunk_ms: float = 40.0) -> dict:
         n = max(1, int(chunk_ms * 1e3 / _per_call(runs[0], 50)))
         alone, pair, free = [], [], []
         for _ in range(rounds):
-            machine0, own0 = _busy_seconds()
+            machine0, own0 = busy_seconds()
             start = time.perf_counter()
             t_alone = _per_call(runs[0], n)
             t_pair = max(_side_by_side(runs, n))
             wall = time.perf_counter() - start
-            machine1, own1 = _busy_seconds()
+            machine1, own1 = busy_seconds()
             alone.append(t_alone)
             pair.append(t_pair)
             free.append(((machine1 - machine0) - (own1 - own0)) / wall < 0.1)

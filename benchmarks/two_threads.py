@@ -44,7 +44,7 @@ SCENARIO = {"run": {"speed": 300 / 3.6, "duration": 0.5, "dt": 1e-5},
 STRIDE = 10  # the default output rate, 10 kHz at dt 1e-5 s
 
 
-def _busy_seconds() -> tuple[float, float]:
+def busy_seconds() -> tuple[float, float]:
     """(CPU seconds of the whole machine, of this process) so far (/proc; Linux)."""
     tick = os.sysconf("SC_CLK_TCK")
     with open("/proc/stat") as f:
@@ -74,7 +74,7 @@ def measure(rounds: int = 40, steps: int = 1000, phases: bool = False) -> dict:
         index[0] = 0
         args = (model.arrays, w, state.X, state.V, state.A, state.A_prev, state.clock,
                 1e-5, 0.5, 0.5, steps, STRIDE, 0.0, out, index)
-        machine0, own0 = _busy_seconds()
+        machine0, own0 = busy_seconds()
         start = time.perf_counter()
         if way == 1:
             status = ck.advance(*args)
@@ -82,7 +82,7 @@ def measure(rounds: int = 40, steps: int = 1000, phases: bool = False) -> dict:
             status = advance_two_threads(args, phase_cycles=cycles if phases else None)
         wall = time.perf_counter() - start
         assert status == ck.STATUS_OK, status
-        machine1, own1 = _busy_seconds()
+        machine1, own1 = busy_seconds()
         others = (machine1 - machine0) - (own1 - own0)
         return wall / steps * 1e6, others / wall < 0.1
 
