@@ -128,9 +128,11 @@ class ProgressBar:
             self.stream.flush()
 
 
-#: Wall time of the first run's compilation of the numerical core [s]: measured 25-34 s
-#: on one core of the 2-core development machine (ARCHITECTURE.md, Performance).
-FIRST_COMPILE_SECONDS = 30
+#: Wall time of the first run of the default scenario, nearly all of it numba compiling the
+#: numerical core (the contact, bearing and track kernels, the one- and the two-thread
+#: loop) [s]: measured 167 s on the 2-core development machine, against 5.1 s for the
+#: same run once cached (ARCHITECTURE.md, Performance).
+FIRST_COMPILE_SECONDS = 170
 
 
 def compile_notice() -> str | None:
@@ -144,8 +146,9 @@ def compile_notice() -> str | None:
         return None
     if index.exists():
         return None
-    return (f"compiling the numerical core (first run only, about {FIRST_COMPILE_SECONDS} s on an "
-            "idle core; cached for later runs)")
+    return (f"compiling the numerical core (first run only, about {FIRST_COMPILE_SECONDS} s, "
+            f"{round(FIRST_COMPILE_SECONDS / 60)} minutes, on an idle machine; cached for later "
+            "runs)")
 
 
 def _clock(seconds: float) -> str:
