@@ -379,3 +379,30 @@ def test_study_example_files_expand(tmp_path):
     assert study5.axes[0].coordinates == [1, 2, 3, 4, 17, 18, 19, 20, 21]
     assert study5.reference_cases[0].scenario.wheels == []
     assert sweep_from_dict({"base": {}, "axes": [{"field": "run.speed", "values": [50.0]}]})
+
+
+def test_a_case_written_but_not_journaled_is_journaled_done_on_resume(tmp_path):
+    """A sweep killed between a case's atomic file write and its journal line (or in the
+    middle of a journal line) leaves a complete case file that the journal does not call
+    done; the resume records it done once, as recovered, and skips it."""
+    sweep = load_sweep(write_sweep(tmp_path, """
+        name = "recover"
+        [[axes]]
+        field = "run.speed"
+        values = [{ value = 100, unit = "km/h" }]
+    """))
+    out = tmp_path / "out"
+    assert run_sweep(sweep, out, workers=1).computed == 1
+    journal = out / "journal.jsonl"
+    kept = [line for line in journal.read_text().splitlines()
+            if json.loads(line)["event"] != "done"]
+    journal.write_text("\n".join(kept) + '\n{"utc": "2026-12-21T20:3')  # torn by a kill
+    again = run_sweep(sweep, out, workers=1)
+    assert again.computed == 0 and again.skipped == 1
+    events = [json.loads(line) for line in journal.read_text().splitlines()[len(kept) + 1:]]
+    assert [e["event"] for e in events] == ["done", "skipped"]
+    assert "recovered" in events[0] and events[0]["key"] == sweep.unique_cases()[0].key
+    third = run_sweep(sweep, out, workers=1)  # now journaled: no second "done"
+    assert third.skipped == 1
+    assert journal.read_text().splitlines()[-1].count('"event": "skipped"') == 1
+    assert sum('"event": "done"' in line for line in journal.read_text().splitlines()) == 1

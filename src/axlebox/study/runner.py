@@ -394,10 +394,13 @@ def _run(sweep, store, workers, scheduler, retry_failed, progress, case_function
                                 counts["failed"], time.monotonic() - started, **details))
 
     todo: collections.deque[Case] = collections.deque()
+    journaled_done = {e.get("key") for e in store.journal() if e.get("event") == "done"}
     for case in cases:
         if store.is_done(case):
             counts["done"] += 1
             counts["skipped"] += 1
+            if case.key not in journaled_done:  # written, then killed before its journal line
+                store.log("done", case, recovered="complete case file found on resume")
             store.log("skipped", case, reason="done")
             emit("skipped", case)
         elif store.failure(case) is not None and not retry_failed:

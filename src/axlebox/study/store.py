@@ -181,20 +181,32 @@ class SweepDirectory:
     # --- journal ---
 
     def log(self, event: str, case: Case, **details) -> None:
-        """Append one event line to the journal (one write per line)."""
+        """Append one event line to the journal (one write per line; after a line that a
+        killed process left without its end, on a new line)."""
         if event not in JOURNAL_EVENTS:
             raise ValueError(f"journal event '{event}': allowed {', '.join(JOURNAL_EVENTS)}")
         line = json.dumps({"utc": _now(), "event": event, "key": case.key,
                            "label": case.label, "pid": os.getpid(), **details})
-        with open(self.journal_path, "a") as journal:
-            journal.write(line + "\n")
+        with open(self.journal_path, "ab+") as journal:
+            journal.seek(0, os.SEEK_END)
+            torn = False
+            if journal.tell() > 0:  # a line cut short by a kill: start on a fresh line
+                journal.seek(-1, os.SEEK_END)
+                torn = journal.read(1) != b"\n"
+            journal.write((("\n" if torn else "") + line + "\n").encode())
             journal.flush()
 
     def journal(self) -> list[dict]:
+        """The journal's events; a line cut short by a killed process is left out."""
         if not self.journal_path.is_file():
             return []
-        return [json.loads(line) for line in self.journal_path.read_text().splitlines()
-                if line.strip()]
+        events = []
+        for line in self.journal_path.read_text().splitlines():
+            try:
+                events.append(json.loads(line))
+            except ValueError:  # empty, or torn by a kill mid-write
+                continue
+        return events
 
     # --- summary ---
 
